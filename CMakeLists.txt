@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.22)
+project(jamlab VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(JAMLAB_NATIVE "Tune for the build machine (-march=native)" ON)
+option(JAMLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(JAMLAB_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-march=native)
+endif()
+# Floating-point contraction would make results depend on the compiler's choices;
+# checkpoints promise bit-identical continuation, so keep IEEE semantics.
+add_compile_options(-ffp-contract=off)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Version stamp: the git commit goes into every result file.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE JAMLAB_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT JAMLAB_GIT_COMMIT)
+  set(JAMLAB_GIT_COMMIT "unknown")
+endif()
+configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/jamlab/version.hpp @ONLY)
+
+include(cmake/JamlabTesting.cmake)
+
+add_subdirectory(engine)
+add_subdirectory(orchestrator)
+if(JAMLAB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,18 @@
+# jamlab_add_test(NAME LABEL <label> SOURCES ... [LIBS ...] [TIMEOUT s])
+# One GoogleTest executable per call; every test case is registered in ctest with the label,
+# so `ctest -L physics` (or unit, orchestrator, reliability, slurm) runs one part alone.
+function(jamlab_add_test name)
+  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 600)
+  endif()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name}
+    PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+    ENVIRONMENT "JAMLAB_BIN=${CMAKE_BINARY_DIR}/bin;JAMLAB_SOURCE=${CMAKE_SOURCE_DIR}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()

@@ -1,0 +1,7 @@
+add_subdirectory(measure)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core/CMakeLists.txt)
+  add_subdirectory(core)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/worker/CMakeLists.txt)
+  add_subdirectory(worker)
+endif()

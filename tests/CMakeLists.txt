@@ -1,0 +1,3 @@
+add_subdirectory(engine)
+add_subdirectory(measure)
+add_subdirectory(orchestrator)
