@@ -1,0 +1,22 @@
+# Measurements on a finished packing, and the file formats a run leaves behind.
+add_library(jamlab_measure STATIC
+  analyze_command.cpp
+  atomic_file.cpp
+  contact_number_distribution.cpp
+  coordination.cpp
+  force_distribution.cpp
+  gamma_law_fit.cpp
+  histogram.cpp
+  line_reader.cpp
+  measure_all.cpp
+  measure_settings.cpp
+  number_text.cpp
+  packing_checks.cpp
+  packing_io.cpp
+  participation.cpp
+  plasticity.cpp
+  radial_distribution.cpp
+  stress.cpp
+)
+target_include_directories(jamlab_measure PUBLIC ${PROJECT_SOURCE_DIR}/engine)
+target_link_libraries(jamlab_measure PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -1,0 +1,18 @@
+add_library(jamlab_core STATIC
+  checkpoint.cpp
+  contact_count.cpp
+  initial_config.cpp
+  job.cpp
+  json_fields.cpp
+  neighbour_list.cpp
+  particles.cpp
+  relaxation_monitor.cpp
+  run_job.cpp
+  scene_physics.cpp
+  stability_guard.cpp
+  tangential_history.cpp
+  thermo_log.cpp)
+target_include_directories(jamlab_core PUBLIC ${PROJECT_SOURCE_DIR}/engine
+  ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(jamlab_core PUBLIC jamlab_measure nlohmann_json::nlohmann_json
+  spdlog::spdlog)

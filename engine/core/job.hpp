@@ -1,0 +1,79 @@
+#pragma once
+// A job: one compress-and-relax (or fixed-step) run of one scene. Parsed strictly from JSON;
+// every field, its unit and its default are listed in the README ("Job reference").
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace jamlab {
+
+enum class ForceLawKind { kHertzMindlin, kEmulsionNonlinear, kEmulsionLinear };
+
+struct SceneSpec {
+  std::string material;  // "" or a preset: glass_beads, silicone_droplets
+  ForceLawKind force_law = ForceLawKind::kHertzMindlin;
+  long long n = 0;
+  double radius = 0;                    // mean radius [m]
+  std::string polydispersity = "none";  // none | lognormal | list
+  double polydispersity_width = 0;      // std. dev. of ln R (lognormal)
+  std::vector<double> radii;            // list [m]
+  double density = 0;                   // [kg/m^3]
+  double shear_modulus = 0;             // G [Pa]   (hertz_mindlin)
+  double poisson_ratio = 0;             // nu       (hertz_mindlin)
+  double friction = 0;                  // mu, +inf for "infinity" (hertz_mindlin)
+  double surface_tension = 0;           // sigma [N/m] (emulsions)
+  double damping = 0;                   // b of F = -b m v [1/s]
+  double rotational_damping = 0;        // b_rot of T = -b_rot I omega [1/s]
+  std::uint64_t seed = 1;
+
+  bool frictional() const { return force_law == ForceLawKind::kHertzMindlin && friction > 0; }
+};
+
+struct RelaxSpec {
+  long long window = 20000;       // steps over which the pressure must stay put
+  double tolerance = 1e-3;        // allowed relative spread of the pressure over the window
+  long long max_steps = 1000000;  // then status not_converged
+  double pressure_floor = 0;      // [Pa] below it the pressure counts as zero
+  double kinetic_floor = 0;       // [J per particle] below it the packing is at rest
+};
+
+struct StartSpec {
+  std::string kind = "random";  // random | extxyz | checkpoint
+  std::string path;
+};
+
+struct ProtocolSpec {
+  std::string kind = "compress_relax";  // compress_relax | run
+  double phi_start = 0.2;
+  double phi = 0;                      // target volume fraction (compress_relax)
+  double rate = 0;                     // gamma = -dL/dt [m/s]
+  long long steps = 0;                 // run: steps to integrate
+  double dt_fraction = 0.1;            // dt = dt_fraction * t_ref
+  double dt = 0;                       // explicit time step [s], overrides dt_fraction when > 0
+  double skin = 0.1;                   // Verlet skin as a fraction of the mean diameter
+  long long log_every = 1000;          // thermo.csv row every this many steps
+  double max_overlap_ratio = 0.1;      // xi / R beyond which the run is unstable
+  std::vector<double> checkpoint_phi;  // checkpoints during compression at these phi
+  bool checkpoint_end = false;
+  RelaxSpec relax;
+  StartSpec start;
+};
+
+struct JobSpec {
+  SceneSpec scene;
+  ProtocolSpec protocol;
+  nlohmann::json measure = nlohmann::json::object();  // validated by the measurement module
+  nlohmann::json source;                              // the job as given
+
+  // The job as run: every default filled in (echoed into result.json).
+  nlohmann::json resolved() const;
+};
+
+// Throws InputError naming the field and value. `base_dir` resolves relative start paths.
+JobSpec parse_job(const nlohmann::json& job, const std::string& base_dir = ".");
+JobSpec read_job_file(const std::string& path);
+
+const char* force_law_name(ForceLawKind k);
+
+}  // namespace jamlab

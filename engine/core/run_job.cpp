@@ -1,0 +1,232 @@
+#include "core/run_job.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "core/checkpoint.hpp"
+#include "core/errors.hpp"
+#include "core/force_laws.hpp"
+#include "core/initial_config.hpp"
+#include "core/relaxation_monitor.hpp"
+#include "core/scene_physics.hpp"
+#include "core/snapshot.hpp"
+#include "core/stability_guard.hpp"
+#include "core/stiffest_mode.hpp"
+#include "core/thermo_log.hpp"
+
+namespace jamlab {
+
+namespace {
+
+System initial_system(const JobSpec& job, double dt) {
+  const StartSpec& st = job.protocol.start;
+  System sys;
+  if (st.kind == "random") {
+    random_start(job.scene, job.protocol.phi_start, sys);
+  } else if (st.kind == "extxyz") {
+    extxyz_start(job.scene, st.path, sys);
+  } else {
+    CheckpointMeta meta;
+    try {
+      sys = read_checkpoint(st.path, &meta);
+    } catch (const std::runtime_error& e) {
+      throw InputError("protocol.start.path", e.what());
+    }
+    if (static_cast<long long>(sys.particles.size()) != job.scene.n)
+      throw InputError("scene.n", std::to_string(job.scene.n) + " but the checkpoint holds " +
+                                      std::to_string(sys.particles.size()) + " particles");
+    if (sys.particles.rotational() != job.scene.frictional())
+      throw InputError("protocol.start.path",
+                       "checkpoint and scene disagree on friction (rotations)");
+    if (meta.dt != dt)
+      spdlog::warn(
+          "checkpoint was integrated with dt = {:.6g} s, this job uses {:.6g} s: the "
+          "continuation will not match an uninterrupted run",
+          meta.dt, dt);
+  }
+  return sys;
+}
+
+// The stiffest-mode bound costs about one force evaluation; overlaps change slowly enough
+// that every 100 steps catches a bad time step long before results are written.
+constexpr long long kTimeStepCheckEvery = 100;
+
+std::string checkpoint_name(double phi) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "checkpoint-phi-%.6f.bin", phi);
+  return buf;
+}
+
+double pressure_of(const ForceTally& t, double volume) {
+  return (t.virial[0][0] + t.virial[1][1] + t.virial[2][2]) / (3 * volume);
+}
+
+template <class Law>
+RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_dir,
+                    const RunHooks& hooks) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const SceneSpec& scene = job.scene;
+  const ProtocolSpec& proto = job.protocol;
+  RunOutcome out;
+  out.dt = time_step(scene, proto);
+  out.t_ref = reference_time(scene);
+  System sys = initial_system(job, out.dt);
+  Particles& p = sys.particles;
+  double mean_radius = 0;
+  for (double r : p.radius) mean_radius += r;
+  mean_radius /= static_cast<double>(p.size());
+  sys.list.set_skin(proto.skin * 2 * mean_radius);
+  const double solid = p.solid_volume();
+  const std::string law_name = Law::kName;
+  spdlog::info(
+      "{}: N = {}, phi = {:.6f}, dt = {:.4g} s = {:.4g} t_ref (t_ref = {:.4g} s); "
+      "omega dt = {:.3g} at xi = 0.01 R (Verlet limit 2, margin {:.1f}x)",
+      law_name, p.size(), sys.phi(), out.dt, out.dt / out.t_ref, out.t_ref,
+      omega_dt(scene, out.dt, 0.01), 2 / omega_dt(scene, out.dt, 0.01));
+  VelocityVerlet<Law> vv(law, out.dt, scene.damping, scene.rotational_damping);
+  StabilityGuard guard(proto.max_overlap_ratio, p.min_radius(), out.dt, law_name);
+  const long long first_step = sys.step;
+  StepReport rep;
+  if (!sys.forces_valid) {
+    rep.tally = vv.evaluate(sys);
+    guard.check(rep, sys.step);
+  } else {
+    vv.prepare(sys);  // forces come from the checkpoint: recomputing would advance springs
+    rep = observe_state(sys, law);
+  }
+  ThermoLog thermo(out_dir + "/thermo.csv", proto.log_every);
+  const CheckpointMeta meta{out.dt, job.resolved().dump()};
+  auto save = [&](const std::string& name, double phi) {
+    write_checkpoint(out_dir + "/" + name, sys, meta);
+    out.checkpoints.push_back({phi, sys.step, name});
+  };
+  auto yielded = [&]() { return hooks.yield && hooks.yield->load(); };
+  auto advance = [&](double new_edge) {
+    rep = vv.step(sys, new_edge);
+    guard.check(rep, sys.step);
+    if (sys.step % kTimeStepCheckEvery == 0)
+      guard.check_time_step(stiffest_mode_omega(sys, law), sys.step);
+    if (thermo.due(sys.step)) thermo.write(sys, rep, pressure_of(rep.tally, sys.box.volume()));
+  };
+  try {
+    guard.check_time_step(stiffest_mode_omega(sys, law), sys.step);
+    if (proto.kind == "compress_relax") {
+      const double target_edge = std::cbrt(solid / proto.phi);
+      if (sys.box.edge < target_edge)
+        throw InputError("protocol.phi", "target " + std::to_string(proto.phi) +
+                                             " lies below the starting phi " +
+                                             std::to_string(sys.phi()));
+      std::vector<double> marks = proto.checkpoint_phi;
+      std::sort(marks.begin(), marks.end());
+      std::size_t next_mark = 0;
+      while (next_mark < marks.size() && marks[next_mark] <= sys.phi()) ++next_mark;
+      while (sys.box.edge > target_edge) {
+        if (yielded()) break;
+        const long long k = sys.step + 1;
+        double e = sys.anchor_edge - proto.rate * out.dt * static_cast<double>(k - sys.anchor_step);
+        if (e <= target_edge) e = target_edge;
+        advance(e);
+        ++out.compression_steps;
+        while (next_mark < marks.size() && sys.phi() >= marks[next_mark]) {
+          if (marks[next_mark] < proto.phi) save(checkpoint_name(marks[next_mark]), sys.phi());
+          ++next_mark;
+        }
+      }
+      RelaxationMonitor monitor(proto.relax, static_cast<long long>(p.size()));
+      auto verdict = RelaxationMonitor::Verdict::kContinue;
+      if (!yielded())
+        verdict =
+            monitor.observe(pressure_of(rep.tally, sys.box.volume()), rep.kinetic + rep.rotational);
+      while (verdict == RelaxationMonitor::Verdict::kContinue && !yielded()) {
+        advance(0);
+        verdict =
+            monitor.observe(pressure_of(rep.tally, sys.box.volume()), rep.kinetic + rep.rotational);
+      }
+      out.relax_steps = monitor.steps();
+      out.pressure_spread = monitor.spread();
+      const double pr = pressure_of(rep.tally, sys.box.volume());
+      using V = RelaxationMonitor::Verdict;
+      if (verdict == V::kJammed) {
+        out.classification = "jammed";
+      } else if (verdict == V::kUnjammed) {
+        out.classification = "unjammed";
+      } else {
+        out.status = "not_converged";
+        out.classification = pr > proto.relax.pressure_floor ? "jammed" : "unjammed";
+        out.message = "pressure still changing after relax.max_steps = " +
+                      std::to_string(proto.relax.max_steps) + " steps (spread " +
+                      std::to_string(out.pressure_spread) + " over the window)";
+      }
+    } else {
+      for (long long s = 0; s < proto.steps && !yielded(); ++s) advance(0);
+    }
+    guard.check_time_step(stiffest_mode_omega(sys, law), sys.step);  // the state we report
+  } catch (const UnstableError& e) {
+    thermo.flush();
+    out.status = "unstable";
+    out.message = e.what();
+    out.unstable_step = e.step();
+    out.classification.clear();
+  }
+  if (out.status != "unstable" && yielded()) {
+    out.status = "yielded";
+    out.message = "SIGUSR1: checkpoint written, continue from checkpoint-yield.bin";
+    save("checkpoint-yield.bin", sys.phi());
+  }
+  out.steps = sys.step - first_step;
+  out.time = sys.time;
+  out.phi = sys.phi();
+  out.edge = sys.box.edge;
+  out.last = rep;
+  out.list_builds = sys.list.builds();
+  out.pressure = pressure_of(rep.tally, sys.box.volume());
+  if (out.status != "unstable") {
+    if (thermo.last_written() != sys.step)
+      thermo.write(sys, rep, out.pressure);  // the final state always has a row
+    if (proto.checkpoint_end && out.status != "yielded") save("checkpoint-end.bin", out.phi);
+    out.packing = snapshot(sys, law, scene.frictional() ? scene.friction : 0.0);
+    out.extras.step = sys.step;
+    out.extras.time = sys.time;
+    out.extras.omega.assign(p.size(), measure::Vec{0, 0, 0});
+    out.extras.force.resize(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.rotational()) out.extras.omega[i] = {p.omega[i].x, p.omega[i].y, p.omega[i].z};
+      out.extras.force[i] = {p.force[i].x, p.force[i].y, p.force[i].z};
+    }
+    out.omega_dt_end = stiffest_mode_omega(sys, law) * out.dt;
+  }
+  thermo.flush();
+  out.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return out;
+}
+
+}  // namespace
+
+RunOutcome run_job(const JobSpec& job, const std::string& out_dir, const RunHooks& hooks) {
+  std::filesystem::create_directories(out_dir);
+  const SceneSpec& s = job.scene;
+  switch (s.force_law) {
+    case ForceLawKind::kHertzMindlin:
+      if (s.friction == 0) {
+        HertzFrictionless law;
+        law.kn = make_hertz_normal(s).kn;
+        return run_with(job, law, out_dir, hooks);
+      }
+      if (std::isinf(s.friction))
+        return run_with(job, make_hertz_mindlin<false>(s), out_dir, hooks);
+      return run_with(job, make_hertz_mindlin<true>(s), out_dir, hooks);
+    case ForceLawKind::kEmulsionNonlinear:
+      return run_with(job, make_emulsion_nonlinear(s), out_dir, hooks);
+    case ForceLawKind::kEmulsionLinear:
+      return run_with(job, make_emulsion_linear(s), out_dir, hooks);
+  }
+  throw std::logic_error("unknown force law");
+}
+
+}  // namespace jamlab

@@ -1,0 +1,47 @@
+#pragma once
+// One job from start to finish: initial state, isotropic compression at constant rate,
+// relaxation at constant volume (or a fixed number of steps), checkpoints, thermo log.
+#include <atomic>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/integrator.hpp"
+#include "core/job.hpp"
+#include "measure/packing.hpp"
+#include "measure/packing_io.hpp"
+
+namespace jamlab {
+
+struct CheckpointInfo {
+  double phi = 0;
+  long long step = 0;
+  std::string path;  // file name inside the output directory
+};
+
+struct RunOutcome {
+  std::string status = "converged";  // converged | not_converged | unstable | yielded
+  std::string message;
+  std::string classification;  // jammed | unjammed | "" (run protocol, unstable)
+  long long steps = 0, compression_steps = 0, relax_steps = 0, unstable_step = -1;
+  long long list_builds = 0;
+  double wall_time = 0;      // [s]
+  double dt = 0, t_ref = 0;  // time step and reference time [s]
+  double time = 0;           // simulated time at the end [s]
+  double phi = 0, edge = 0;  // final volume fraction and box edge [m]
+  double pressure = 0;       // contact pressure at the end [Pa]
+  double pressure_spread = std::numeric_limits<double>::infinity();
+  double omega_dt_end = 0;  // omega dt of the stiffest contact at the final max overlap
+  StepReport last;
+  std::vector<CheckpointInfo> checkpoints;
+  measure::Packing packing;      // final packing (empty when unstable)
+  measure::ExtxyzExtras extras;  // step, time, angular velocities and forces for final.extxyz
+};
+
+struct RunHooks {
+  const std::atomic<bool>* yield = nullptr;  // set by SIGUSR1: checkpoint and stop
+};
+
+RunOutcome run_job(const JobSpec& job, const std::string& out_dir, const RunHooks& hooks = {});
+
+}  // namespace jamlab

@@ -1,0 +1,43 @@
+#pragma once
+// An upper estimate of the highest vibration frequency of the contact network, from which the
+// time step's stability follows: velocity Verlet is stable while omega_max dt < 2.
+//
+// Gershgorin's theorem bounds the largest eigenvalue of M^-1 K by the largest row sum,
+// lambda_max <= max_i sum_j 2 k_ij / m_i, with k_ij the contact stiffness dF/d(2 xi). For
+// frictional contacts the tangential spring acts on translation and rotation together,
+// (1/m + a^2/I) = 3.5/m per grain for I = (2/5) m R^2, so it counts as 3.5 k_t. An isolated
+// pair gives exactly its own frequency; a packing of coordination z about sqrt(z) times that.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/system.hpp"
+
+namespace jamlab {
+
+template <class Law>
+double stiffest_mode_omega(const System& sys, const Law& law) {
+  const Particles& p = sys.particles;
+  std::vector<double> row(p.size(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::uint32_t k = sys.list.row_start[i]; k < sys.list.row_start[i + 1]; ++k) {
+      const std::uint32_t j = sys.list.neighbour[k];
+      const Vec3 d = sys.box.minimum_image(p.pos[i] - p.pos[j]);
+      const double touch = p.radius[i] + p.radius[j];
+      const double r2 = dot(d, d);
+      if (r2 >= touch * touch) continue;
+      const double xi = 0.5 * (touch - std::sqrt(r2));
+      const double r_eff = 2 * p.radius[i] * p.radius[j] / touch;
+      double k_c = law.stiffness(xi, r_eff);
+      if constexpr (Law::kTangential)
+        k_c = std::max(k_c, 3.5 * law.tangential_stiffness(xi, r_eff));
+      row[i] += 2 * k_c;
+      row[j] += 2 * k_c;
+    }
+  }
+  double lambda = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) lambda = std::max(lambda, row[i] * p.inv_mass[i]);
+  return std::sqrt(lambda);
+}
+
+}  // namespace jamlab

@@ -1,0 +1,6 @@
+add_library(jamlab_worker_lib STATIC result_file.cpp)
+target_include_directories(jamlab_worker_lib PUBLIC ${PROJECT_SOURCE_DIR}/engine)
+target_link_libraries(jamlab_worker_lib PUBLIC jamlab_core)
+
+add_executable(jamlab-worker main.cpp)
+target_link_libraries(jamlab-worker PRIVATE jamlab_worker_lib CLI11::CLI11)

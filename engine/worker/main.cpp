@@ -1,0 +1,142 @@
+// jamlab-worker: runs one job (docs/worker-contract.md).
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "core/errors.hpp"
+#include "core/job.hpp"
+#include "core/run_job.hpp"
+#include "jamlab/version.hpp"
+#include "measure/analyze_command.hpp"
+#include "measure/measure_all.hpp"
+#include "measure/measure_settings.hpp"
+#include "measure/packing_io.hpp"
+#include "worker/exit_codes.hpp"
+#include "worker/result_file.hpp"
+
+namespace {
+
+std::atomic<bool> g_yield{false};
+extern "C" void on_usr1(int) {
+  g_yield.store(true);
+}
+
+nlohmann::json raw_job(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (...) {
+    return nullptr;
+  }
+}
+
+int run_command(const std::string& job_path, const std::string& out_dir) {
+  using namespace jamlab;
+  std::filesystem::create_directories(out_dir);
+  JobSpec job;
+  measure::MeasureSettings settings;
+  try {
+    job = read_job_file(job_path);
+    try {
+      settings = measure::parse_measure_settings(job.measure);
+    } catch (const InputError& e) {
+      throw;
+    } catch (const std::exception& e) {
+      throw InputError("measure", e.what());
+    }
+  } catch (const InputError& e) {
+    spdlog::error("bad input: {}", e.what());
+    write_result(out_dir, error_json(raw_job(job_path), e.what(), e.field()));
+    return kExitBadInput;
+  }
+  std::signal(SIGUSR1, on_usr1);
+  RunHooks hooks;
+  hooks.yield = &g_yield;
+  RunOutcome out;
+  try {
+    out = run_job(job, out_dir, hooks);
+  } catch (const InputError& e) {
+    spdlog::error("bad input: {}", e.what());
+    write_result(out_dir, error_json(job.resolved(), e.what(), e.field()));
+    return kExitBadInput;
+  }
+  nlohmann::json measurements = nlohmann::json::object();
+  if (out.status != "unstable") {
+    measurements = measure::measure_all(out.packing, settings);
+    measure::write_extxyz(out_dir + "/final.extxyz", out.packing, out.extras);
+    measure::write_contacts_csv(out_dir + "/contacts.csv", out.packing);
+  }
+  write_result(out_dir, result_json(job, out, measurements));
+  if (out.status == "unstable") {
+    spdlog::error("unstable: {}", out.message);
+    return kExitUnstable;
+  }
+  spdlog::info(
+      "{} ({}): phi = {:.6f}, P = {:.6g} Pa, Z = {}, {} steps in {:.2f} s ({:.3g} "
+      "particle-steps/s)",
+      out.status, out.classification.empty() ? "-" : out.classification, out.phi, out.pressure,
+      measurements["coordination"]["z"].dump(), out.steps, out.wall_time,
+      out.wall_time > 0 ? out.steps * double(job.scene.n) / out.wall_time : 0.0);
+  return out.status == "yielded" ? kExitYielded : kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"jamlab-worker: one compress-and-relax run of soft spheres"};
+  app.set_version_flag("--version",
+                       std::string(jamlab::kVersion) + " (" + jamlab::kGitCommit + ")");
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+
+  std::string job_path, out_dir, run_dir, settings_path;
+  auto* run = app.add_subcommand("run", "run JOB.json, writing results into --out DIR");
+  run->add_option("job", job_path, "job file (JSON)")->required()->check(CLI::ExistingFile);
+  run->add_option("--out", out_dir, "output directory")->required();
+  auto* validate = app.add_subcommand("validate", "check a job file without running it");
+  validate->add_option("job", job_path, "job file (JSON)")->required()->check(CLI::ExistingFile);
+  auto* analyze = app.add_subcommand("analyze", "recompute the measurements of a finished run");
+  analyze->add_option("dir", run_dir, "run directory with final.extxyz and contacts.csv")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  analyze->add_option("--settings", settings_path, "measurement settings (JSON object)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : jamlab::kExitBadInput;
+  }
+  auto logger = spdlog::stderr_color_mt("jamlab");
+  spdlog::set_default_logger(logger);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+  try {
+    if (*run) return run_command(job_path, out_dir);
+    if (*validate) {
+      const jamlab::JobSpec job = jamlab::read_job_file(job_path);
+      jamlab::measure::parse_measure_settings(job.measure);
+      std::cout << job.resolved().dump(2) << "\n";
+      return jamlab::kExitOk;
+    }
+    if (*analyze) return jamlab::measure::run_analyze(run_dir, settings_path, std::cout);
+  } catch (const jamlab::InputError& e) {
+    spdlog::error("bad input: {}", e.what());
+    return jamlab::kExitBadInput;
+  } catch (const jamlab::measure::FileFormatError& e) {
+    spdlog::error("bad input: {}", e.what());
+    return jamlab::kExitBadInput;
+  } catch (const std::exception& e) {
+    spdlog::error("internal error: {}", e.what());
+    return jamlab::kExitInternal;
+  }
+  return jamlab::kExitOk;
+}

@@ -1,0 +1,89 @@
+#include "worker/result_file.hpp"
+
+#include <cmath>
+
+#include "jamlab/version.hpp"
+#include "measure/atomic_file.hpp"
+
+namespace jamlab {
+
+namespace {
+// JSON has no NaN or infinity; a missing value is null, never a fake number.
+nlohmann::json finite_or_null(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
+}  // namespace
+
+nlohmann::json result_json(const JobSpec& job, const RunOutcome& out,
+                           const nlohmann::json& measurements) {
+  nlohmann::json r;
+  r["job"] = job.resolved();
+  r["status"] = out.status;
+  r["message"] = out.message;
+  r["classification"] =
+      out.classification.empty() ? nlohmann::json(nullptr) : nlohmann::json(out.classification);
+  r["engine_version"] = kVersion;
+  r["git_commit"] = kGitCommit;
+  r["steps"] = out.steps;
+  r["compression_steps"] = out.compression_steps;
+  r["relax_steps"] = out.relax_steps;
+  r["dt"] = out.dt;
+  r["t_ref"] = out.t_ref;
+  r["time"] = out.time;
+  r["wall_time"] = out.wall_time;
+  r["particle_steps_per_second"] =
+      out.wall_time > 0
+          ? static_cast<double>(out.steps) * static_cast<double>(job.scene.n) / out.wall_time
+          : 0.0;
+  r["neighbour_list_builds"] = out.list_builds;
+  r["checkpoints"] = nlohmann::json::array();
+  for (const CheckpointInfo& c : out.checkpoints)
+    r["checkpoints"].push_back({{"phi", c.phi}, {"step", c.step}, {"path", c.path}});
+  if (out.status == "unstable") {
+    r["unstable_step"] = out.unstable_step;
+    return r;  // nothing from a blown-up run is reported as a result
+  }
+  const double volume = out.edge * out.edge * out.edge;
+  r["phi"] = out.phi;
+  r["box"] = out.edge;
+  r["pressure_spread"] = finite_or_null(out.pressure_spread);
+  r["kinetic_energy"] = out.last.kinetic;
+  r["rotational_kinetic_energy"] = out.last.rotational;
+  r["max_overlap"] = out.last.tally.max_overlap;
+  r["max_overlap_ratio"] = out.last.tally.max_overlap_ratio;
+  r["omega_dt"] = out.omega_dt_end;
+  r["potential_energy"] = out.last.tally.potential_energy;
+  (void)volume;
+  // Scalars the orchestrator stores as columns, taken from the measurements so that the two
+  // can never disagree.
+  const nlohmann::json& m = measurements;
+  r["pressure"] = m.at("stress").at("pressure");
+  r["stress"] = m.at("stress").at("tensor");
+  r["kinetic_pressure"] = m.at("stress").contains("kinetic_pressure")
+                              ? m.at("stress").at("kinetic_pressure")
+                              : nlohmann::json(nullptr);
+  r["z"] = m.at("coordination").at("z");
+  r["floater_fraction"] = m.at("coordination").at("floater_fraction");
+  r["contacts"] = m.at("coordination").at("contacts");
+  r["measurements"] = m;
+  return r;
+}
+
+nlohmann::json error_json(const nlohmann::json& job, const std::string& message,
+                          const std::string& field) {
+  nlohmann::json r = {{"job", job},
+                      {"status", "error"},
+                      {"message", message},
+                      {"classification", nullptr},
+                      {"engine_version", kVersion},
+                      {"git_commit", kGitCommit}};
+  if (!field.empty()) r["field"] = field;
+  return r;
+}
+
+void write_result(const std::string& out_dir, const nlohmann::json& result) {
+  measure::write_file_atomically(out_dir + "/result.json",
+                                 [&](std::ostream& o) { o << result.dump(2) << "\n"; });
+}
+
+}  // namespace jamlab

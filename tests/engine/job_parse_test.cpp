@@ -1,0 +1,108 @@
+// Bad jobs are refused with a message that names the field and the value.
+#include <gtest/gtest.h>
+
+#include "core/errors.hpp"
+#include "core/job.hpp"
+
+namespace jamlab {
+namespace {
+
+nlohmann::json good() {
+  return {{"scene", {{"material", "glass_beads"}, {"n", 100}}},
+          {"protocol", {{"phi", 0.6}, {"rate", 20}}}};
+}
+
+// Applies `edit` to a good job and expects an InputError on `field` mentioning `value`.
+void expect_refused(const std::function<void(nlohmann::json&)>& edit, const std::string& field,
+                    const std::string& value) {
+  nlohmann::json j = good();
+  edit(j);
+  try {
+    parse_job(j);
+    FAIL() << "accepted " << j.dump();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_NE(std::string(e.what()).find(value), std::string::npos) << e.what();
+  }
+}
+
+TEST(JobParse, GoodJobGetsThePaperDefaults) {
+  const JobSpec j = parse_job(good());
+  EXPECT_EQ(j.scene.force_law, ForceLawKind::kHertzMindlin);
+  EXPECT_DOUBLE_EQ(j.scene.radius, 1e-4);
+  EXPECT_DOUBLE_EQ(j.scene.shear_modulus, 29e9);
+  EXPECT_DOUBLE_EQ(j.scene.friction, 0.3);
+  EXPECT_DOUBLE_EQ(j.protocol.phi_start, 0.2);
+  // The resolved job parses back to the same job.
+  const JobSpec again = parse_job(j.resolved());
+  EXPECT_EQ(again.resolved(), j.resolved());
+}
+
+TEST(JobParse, RangeErrorsNameFieldAndValue) {
+  expect_refused([](auto& j) { j["scene"]["radius"] = -1e-4; }, "scene.radius", "-0.0001");
+  expect_refused([](auto& j) { j["protocol"]["phi"] = 0.75; }, "protocol.phi", "0.75");
+  expect_refused([](auto& j) { j["protocol"]["phi"] = 0; }, "protocol.phi", "0");
+  expect_refused([](auto& j) { j["scene"]["friction"] = -0.1; }, "scene.friction", "-0.1");
+  expect_refused([](auto& j) { j["scene"]["n"] = 0; }, "scene.n", "0");
+  expect_refused([](auto& j) { j["protocol"]["rate"] = 0; }, "protocol.rate", "0");
+  expect_refused([](auto& j) { j["protocol"]["dt_fraction"] = -1; }, "protocol.dt_fraction", "-1");
+  expect_refused([](auto& j) { j["scene"]["poisson_ratio"] = 0.5; }, "scene.poisson_ratio", "0.5");
+  expect_refused([](auto& j) { j["protocol"]["phi_start"] = 0.5; }, "protocol.phi_start", "0.5");
+  expect_refused([](auto& j) { j["protocol"]["phi"] = 0.1; }, "protocol.phi", "0.1");
+}
+
+TEST(JobParse, TypeAndKeyErrorsNameTheField) {
+  expect_refused([](auto& j) { j["scene"]["n"] = "many"; }, "scene.n", "\"many\"");
+  expect_refused([](auto& j) { j["scene"]["n"] = 10.5; }, "scene.n", "10.5");
+  expect_refused([](auto& j) { j["scene"]["colour"] = "red"; }, "scene.colour", "unknown field");
+  expect_refused([](auto& j) { j["protocol"].erase("rate"); }, "protocol.rate", "required");
+  expect_refused([](auto& j) { j["scene"]["friction"] = "lots"; }, "scene.friction", "\"lots\"");
+  expect_refused([](auto& j) { j["scene"]["force_law"] = "lj"; }, "scene.force_law", "\"lj\"");
+  expect_refused(
+      [](auto& j) {
+        j["protocol"]["relax"] = {{"window", 0}};
+      },
+      "protocol.relax.window", "0");
+  expect_refused(
+      [](auto& j) {
+        j["protocol"]["checkpoint_phi"] = {0.5, "x"};
+      },
+      "protocol.checkpoint_phi[1]", "\"x\"");
+  expect_refused(
+      [](auto& j) {
+        j["protocol"]["start"] = {{"kind", "checkpoint"}, {"path", "/nope"}};
+      },
+      "protocol.start.path", "/nope");
+  expect_refused([](auto& j) { j.erase("scene"); }, "scene", "required");
+  expect_refused([](auto& j) { j["scene"]["n"] = 100000000; }, "scene.n", "GB");
+}
+
+TEST(JobParse, FrictionInfinityAndEmulsionRules) {
+  nlohmann::json j = good();
+  j["scene"]["friction"] = "infinity";
+  EXPECT_TRUE(std::isinf(parse_job(j).scene.friction));
+  expect_refused(
+      [](auto& j) {
+        j["scene"] = {{"material", "silicone_droplets"}, {"n", 10}, {"friction", 0.3}};
+      },
+      "scene.friction", "0.3");
+  expect_refused(
+      [](auto& j) {
+        j["scene"] = {{"material", "silicone_droplets"}, {"n", 10}, {"shear_modulus", 1e9}};
+      },
+      "scene.shear_modulus", "unknown field");
+  expect_refused(
+      [](auto& j) {
+        j["scene"] = {{"force_law", "emulsion_linear"}, {"n", 10}};
+      },
+      "scene.radius", "required");
+}
+
+TEST(JobParse, IntegersWrittenAsFloatsAreTheSame) {
+  nlohmann::json a = good(), b = good();
+  b["scene"]["n"] = 100.0;
+  EXPECT_EQ(parse_job(a).resolved(), parse_job(b).resolved());
+}
+
+}  // namespace
+}  // namespace jamlab

@@ -1,0 +1,163 @@
+// Whole runs through run_job(): checkpoints continue bit for bit, a bad time step ends as
+// `unstable` with its cause, and the relaxation classifies jammed and unjammed packings.
+#include "core/run_job.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/checkpoint.hpp"
+#include "core/errors.hpp"
+#include "measure/packing_io.hpp"
+#include "temp_dir.hpp"
+
+namespace jamlab {
+namespace {
+
+nlohmann::json droplet_job(long long n, double phi) {
+  return {{"scene", {{"material", "silicone_droplets"}, {"n", n}, {"seed", 5}}},
+          {"protocol",
+           {{"phi", phi},
+            {"rate", 0.03},
+            {"log_every", 100},
+            {"relax", {{"window", 1000}, {"max_steps", 20000}}}}}};
+}
+
+nlohmann::json grain_job(long long n, double phi, double mu) {
+  return {{"scene", {{"material", "glass_beads"}, {"n", n}, {"seed", 9}, {"friction", mu}}},
+          {"protocol",
+           {{"phi", phi},
+            {"rate", 10},
+            {"log_every", 100},
+            {"relax", {{"window", 1000}, {"max_steps", 6000}}}}}};
+}
+
+void expect_same_final_state(const std::string& a, const std::string& b) {
+  EXPECT_EQ(test::slurp(a + "/final.extxyz"), test::slurp(b + "/final.extxyz"));
+  EXPECT_EQ(test::slurp(a + "/contacts.csv"), test::slurp(b + "/contacts.csv"));
+}
+
+void write_outputs(const RunOutcome& out, const std::string& dir) {
+  measure::write_extxyz(dir + "/final.extxyz", out.packing, out.extras);
+  measure::write_contacts_csv(dir + "/contacts.csv", out.packing);
+}
+
+// Compressing to phi in one go, or to a checkpoint at phi_1 < phi and on from there, gives the
+// identical trajectory: the basis of bisection by branching.
+TEST(Checkpoint, BranchingFromACompressionCheckpointIsBitIdentical) {
+  for (const nlohmann::json& base : {grain_job(300, 0.62, 0.3), droplet_job(300, 0.66)}) {
+    test::TempDir dir;
+    nlohmann::json straight = base;
+    straight["protocol"]["checkpoint_phi"] = {0.45, 0.55};
+    const RunOutcome a = run_job(parse_job(straight), dir / "a");
+    ASSERT_NE(a.status, "unstable") << a.message;
+    ASSERT_EQ(a.checkpoints.size(), 2u);
+    write_outputs(a, dir / "a");
+    nlohmann::json branch = base;
+    branch["protocol"]["start"] = {{"kind", "checkpoint"},
+                                   {"path", dir / ("a/" + a.checkpoints[1].path)}};
+    const RunOutcome b = run_job(parse_job(branch), dir / "b");
+    write_outputs(b, dir / "b");
+    expect_same_final_state(dir / "a", dir / "b");
+    EXPECT_EQ(a.pressure, b.pressure);
+    EXPECT_EQ(a.steps, b.steps + a.checkpoints[1].step);
+    EXPECT_LT(b.compression_steps, a.compression_steps);
+  }
+}
+
+// Stop after k steps, write a checkpoint, continue: the same state as never stopping.
+TEST(Checkpoint, StopAndContinueGivesTheIdenticalFinalState) {
+  test::TempDir dir;
+  nlohmann::json prep = grain_job(400, 0.63, 0.3);
+  prep["protocol"]["checkpoint_end"] = true;
+  const RunOutcome p = run_job(parse_job(prep), dir / "prep");
+  ASSERT_EQ(p.checkpoints.back().path, "checkpoint-end.bin");
+  const std::string start = dir / "prep/checkpoint-end.bin";
+  auto run_steps = [&](const std::string& from, long long steps, const std::string& out) {
+    nlohmann::json j = grain_job(400, 0.63, 0.3);
+    j["protocol"] = {{"kind", "run"},
+                     {"steps", steps},
+                     {"checkpoint_end", true},
+                     {"start", {{"kind", "checkpoint"}, {"path", from}}}};
+    j["scene"]["damping"] = 0;  // undamped: springs and rotations keep changing
+    const RunOutcome o = run_job(parse_job(j), out);
+    write_outputs(o, out);
+    return o;
+  };
+  run_steps(start, 3000, dir / "whole");
+  run_steps(start, 1234, dir / "first");
+  run_steps(dir / "first/checkpoint-end.bin", 3000 - 1234, dir / "second");
+  expect_same_final_state(dir / "whole", dir / "second");
+  // The checkpoints themselves are identical too (springs included) apart from the job text.
+  CheckpointMeta m1, m2;
+  const System s1 = read_checkpoint(dir / "whole/checkpoint-end.bin", &m1);
+  const System s2 = read_checkpoint(dir / "second/checkpoint-end.bin", &m2);
+  EXPECT_EQ(s1.step, s2.step);
+  ASSERT_EQ(s1.pending_springs.size(), s2.pending_springs.size());
+  ASSERT_GT(s1.pending_springs.size(), 500u);
+  for (std::size_t k = 0; k < s1.pending_springs.size(); ++k) {
+    EXPECT_EQ(s1.pending_springs[k].i, s2.pending_springs[k].i);
+    EXPECT_EQ(s1.pending_springs[k].force, s2.pending_springs[k].force);
+  }
+}
+
+TEST(Checkpoint, CorruptOrTruncatedFilesAreRefused) {
+  test::TempDir dir;
+  nlohmann::json j = droplet_job(100, 0.5);
+  j["protocol"]["checkpoint_end"] = true;
+  run_job(parse_job(j), dir.str());
+  std::string bytes = test::slurp(dir / "checkpoint-end.bin");
+  {
+    std::ofstream(dir / "cut.bin", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    bytes[bytes.size() / 2] ^= 1;
+    std::ofstream(dir / "flip.bin", std::ios::binary) << bytes;
+  }
+  EXPECT_THROW(read_checkpoint(dir / "cut.bin"), std::runtime_error);
+  EXPECT_THROW(read_checkpoint(dir / "flip.bin"), std::runtime_error);
+}
+
+// Ten times the default time step: a clear `unstable` with its cause, no numbers.
+TEST(Stability, TenfoldTimeStepEndsUnstableWithACause) {
+  for (nlohmann::json j :
+       {droplet_job(300, 0.70), grain_job(300, 0.64, 0.3), grain_job(300, 0.64, 0.0)}) {
+    test::TempDir dir;
+    j["protocol"]["dt_fraction"] = 1.0;
+    const RunOutcome out = run_job(parse_job(j), dir.str());
+    EXPECT_EQ(out.status, "unstable") << j.dump();
+    EXPECT_NE(out.message.find("reduce protocol.dt_fraction"), std::string::npos) << out.message;
+    EXPECT_GE(out.unstable_step, 0);
+    EXPECT_TRUE(out.packing.position.empty());  // nothing to report as a result
+  }
+}
+
+TEST(Stability, DefaultTimeStepIsStableWithMargin) {
+  for (const nlohmann::json& j : {droplet_job(300, 0.70), grain_job(300, 0.64, 0.3)}) {
+    test::TempDir dir;
+    const RunOutcome out = run_job(parse_job(j), dir.str());
+    EXPECT_NE(out.status, "unstable") << out.message;
+    EXPECT_LT(out.omega_dt_end, 1.0);
+  }
+}
+
+TEST(Stability, CompressionFarTooFastEndsUnstable) {
+  test::TempDir dir;
+  nlohmann::json j = grain_job(300, 0.64, 0.3);
+  j["protocol"]["rate"] = 2e4;  // the box edge moves about a radius a step
+  const RunOutcome out = run_job(parse_job(j), dir.str());
+  EXPECT_EQ(out.status, "unstable");
+  EXPECT_FALSE(out.message.empty());
+}
+
+TEST(Relaxation, ClassifiesJammedAboveAndUnjammedBelowRandomClosePacking) {
+  test::TempDir dir;
+  const RunOutcome hi = run_job(parse_job(droplet_job(300, 0.70)), dir / "hi");
+  EXPECT_EQ(hi.status, "converged");
+  EXPECT_EQ(hi.classification, "jammed");
+  EXPECT_GT(hi.pressure, 1.0);
+  const RunOutcome lo = run_job(parse_job(droplet_job(300, 0.55)), dir / "lo");
+  EXPECT_EQ(lo.status, "converged");
+  EXPECT_EQ(lo.classification, "unjammed");
+  EXPECT_LT(lo.pressure, parse_job(droplet_job(300, 0.55)).protocol.relax.pressure_floor);
+  EXPECT_LT(lo.relax_steps, hi.relax_steps);  // stopped as soon as the answer was certain
+}
+
+}  // namespace
+}  // namespace jamlab
