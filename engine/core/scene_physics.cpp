@@ -61,7 +61,12 @@ double reference_time(const SceneSpec& s) {
   const double r = smallest_radius(s);
   if (s.force_law == ForceLawKind::kHertzMindlin)
     return 2 * r * std::sqrt(s.density / s.shear_modulus);
-  return std::sqrt(mass_of(s, r) / (4 * std::numbers::pi * s.surface_tension));
+  // Contact stiffness df/dxi: 4 pi sigma for the linear law; for the nonlinear law its value at
+  // xi = 0.1 R, the stiffest overlap the model is valid for (about 15x softer than linear).
+  const double k = s.force_law == ForceLawKind::kEmulsionLinear
+                       ? 4 * std::numbers::pi * s.surface_tension
+                       : 1.28 * make_emulsion_nonlinear(s).normal(0.1 * r, r) / (0.1 * r);
+  return std::sqrt(mass_of(s, r) / k);
 }
 
 double time_step(const SceneSpec& s, const ProtocolSpec& p) {
@@ -69,7 +74,12 @@ double time_step(const SceneSpec& s, const ProtocolSpec& p) {
 }
 
 double default_damping(const SceneSpec& s) {
-  return 0.02 / reference_time(s);
+  // Tied to the linear contact period for both droplet laws, so that the drag is the same
+  // whichever force law a droplet study picks.
+  if (s.force_law == ForceLawKind::kHertzMindlin) return 0.02 / reference_time(s);
+  SceneSpec linear = s;
+  linear.force_law = ForceLawKind::kEmulsionLinear;
+  return 0.02 / reference_time(linear);
 }
 
 double default_pressure_floor(const SceneSpec& s) {

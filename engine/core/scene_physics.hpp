@@ -11,14 +11,14 @@ double smallest_radius(const SceneSpec& s);
 
 // Reference time t_ref [s] (paper Sec. III.A): for grains the time a shear wave takes to
 // cross one grain, 2 R sqrt(rho / G); for droplets the contact period sqrt(m / k) with
-// k = 4 pi sigma, the stiffest of the two emulsion laws below xi = R.
+// k = df/dxi: 4 pi sigma for the linear law, its value at xi = 0.1 R for the nonlinear one.
 double reference_time(const SceneSpec& s);
 double time_step(const SceneSpec& s, const ProtocolSpec& p);  // [s]
 
-// Default global damping b [1/s]: 0.02 / t_ref. Light on purpose: near jamming the slow
-// modes are overdamped, relaxing at omega^2 / b, so heavier damping slows relaxation (an
-// unjammed droplet packing at phi = 0.55, N = 300, reaches zero pressure in 1.6e4 steps at
-// 0.02 / t_ref and is still at 0.02 Pa after 3e4 steps at 0.2 / t_ref).
+// Default global damping b [1/s]: 0.02 / t_ref (droplets: t_ref of the linear law). Light on
+// purpose: near jamming the slow modes are overdamped, relaxing at omega^2 / b, so heavier damping
+// slows relaxation (an unjammed droplet packing at phi = 0.55, N = 300, reaches zero pressure
+// in 1.6e4 steps at 0.02 / t_ref and is still at 0.02 Pa after 3e4 steps at 0.2 / t_ref).
 double default_damping(const SceneSpec& s);
 
 // Pressure [Pa] that counts as zero: the normal force at xi = 1e-6 R spread over a

@@ -117,7 +117,7 @@ TEST(Checkpoint, CorruptOrTruncatedFilesAreRefused) {
 // Ten times the default time step: a clear `unstable` with its cause, no numbers.
 TEST(Stability, TenfoldTimeStepEndsUnstableWithACause) {
   for (nlohmann::json j :
-       {droplet_job(300, 0.70), grain_job(300, 0.64, 0.3), grain_job(300, 0.64, 0.0)}) {
+       {droplet_job(300, 0.68), grain_job(300, 0.64, 0.3), grain_job(300, 0.68, 0.0)}) {
     test::TempDir dir;
     j["protocol"]["dt_fraction"] = 1.0;
     const RunOutcome out = run_job(parse_job(j), dir.str());
@@ -129,7 +129,7 @@ TEST(Stability, TenfoldTimeStepEndsUnstableWithACause) {
 }
 
 TEST(Stability, DefaultTimeStepIsStableWithMargin) {
-  for (const nlohmann::json& j : {droplet_job(300, 0.70), grain_job(300, 0.64, 0.3)}) {
+  for (const nlohmann::json& j : {droplet_job(300, 0.68), grain_job(300, 0.64, 0.3)}) {
     test::TempDir dir;
     const RunOutcome out = run_job(parse_job(j), dir.str());
     EXPECT_NE(out.status, "unstable") << out.message;
@@ -148,7 +148,7 @@ TEST(Stability, CompressionFarTooFastEndsUnstable) {
 
 TEST(Relaxation, ClassifiesJammedAboveAndUnjammedBelowRandomClosePacking) {
   test::TempDir dir;
-  const RunOutcome hi = run_job(parse_job(droplet_job(300, 0.70)), dir / "hi");
+  const RunOutcome hi = run_job(parse_job(droplet_job(300, 0.68)), dir / "hi");
   EXPECT_EQ(hi.status, "converged");
   EXPECT_EQ(hi.classification, "jammed");
   EXPECT_GT(hi.pressure, 1.0);
