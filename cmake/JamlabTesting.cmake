@@ -10,9 +10,13 @@ function(jamlab_add_test name)
   include(GoogleTest)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  # Where the binaries and the sources are, for tests that run executables or read studies
+  # (gtest_discover_tests cannot pass a list of environment variables, so these are compiled in).
+  target_compile_definitions(${name} PRIVATE JAMLAB_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+    JAMLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   gtest_discover_tests(${name}
     PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
-    ENVIRONMENT "JAMLAB_BIN=${CMAKE_BINARY_DIR}/bin;JAMLAB_SOURCE=${CMAKE_SOURCE_DIR}"
+    ENVIRONMENT "JAMLAB_BIN=${CMAKE_BINARY_DIR}/bin"
     DISCOVERY_TIMEOUT 60)
 endfunction()
