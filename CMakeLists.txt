@@ -17,9 +17,13 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(JAMLAB_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-march=native)
 endif()
-# Floating-point contraction would make results depend on the compiler's choices;
-# checkpoints promise bit-identical continuation, so keep IEEE semantics.
-add_compile_options(-ffp-contract=off)
+# Fused multiply-add where the compiler finds it: results stay bit-identical from run to run
+# and across checkpoints of one binary; they may differ in the last bits between builds for
+# different processors (-march), which is documented.
+add_compile_options(-ffp-contract=fast)
+# sqrt without errno lets the compiler inline it and share it between the normal and the
+# tangential force of a contact; jamlab never reads errno.
+add_compile_options(-fno-math-errno)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -27,6 +31,7 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED)
 
 # Version stamp: the git commit goes into every result file.
 execute_process(COMMAND git rev-parse --short=12 HEAD
@@ -40,6 +45,7 @@ configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/jamlab/version
 include(cmake/JamlabTesting.cmake)
 
 add_subdirectory(engine)
+add_subdirectory(bench)
 add_subdirectory(orchestrator)
 if(JAMLAB_BUILD_TESTS)
   enable_testing()

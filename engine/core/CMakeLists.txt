@@ -9,10 +9,12 @@ add_library(jamlab_core STATIC
   relaxation_monitor.cpp
   run_job.cpp
   scene_physics.cpp
+  spatial_order.cpp
   stability_guard.cpp
   tangential_history.cpp
-  thermo_log.cpp)
+  thermo_log.cpp
+  thread_buffers.cpp)
 target_include_directories(jamlab_core PUBLIC ${PROJECT_SOURCE_DIR}/engine
   ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(jamlab_core PUBLIC jamlab_measure nlohmann_json::nlohmann_json
-  spdlog::spdlog)
+  spdlog::spdlog OpenMP::OpenMP_CXX)

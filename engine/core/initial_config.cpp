@@ -6,6 +6,7 @@
 
 #include "core/errors.hpp"
 #include "core/random_stream.hpp"
+#include "core/spatial_order.hpp"
 #include "measure/packing_io.hpp"
 
 namespace jamlab {
@@ -82,6 +83,16 @@ void random_start(const SceneSpec& s, double phi, System& sys) {
                                                  " without overlap at phi " + std::to_string(phi) +
                                                  "; use a lower phi_start");
   }
+  // Insertion order is random in space; store particles along a Morton curve instead so that
+  // the force loop finds a particle's neighbours near it in memory. Particles move little
+  // from here on (affine compression, then relaxation), so one ordering serves the run.
+  const std::vector<std::uint32_t> order = morton_order(p.pos, sys.box, 2 * rmax);
+  std::vector<Vec3> pos(n);
+  std::vector<double> rad(n);
+  for (std::size_t k = 0; k < n; ++k) pos[k] = p.pos[order[k]], rad[k] = radii[order[k]];
+  p.pos.swap(pos);
+  p.radius.swap(rad);
+  p.set_masses(s.density);
   sys.anchor_edge = edge;
   sys.anchor_step = 0;
 }

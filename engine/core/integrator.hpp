@@ -2,8 +2,11 @@
 // Velocity Verlet for translation and rotation with global viscous damping, kept apart from
 // the force computation (HOOMD style). Damping forces -b m v use the half-step velocity, as
 // LAMMPS fix viscous does, and enter both half kicks of the step.
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/pair_kernel.hpp"
 #include "core/system.hpp"
@@ -21,8 +24,11 @@ struct StepReport {
 template <class Law>
 class VelocityVerlet {
  public:
-  VelocityVerlet(const Law& law, double dt, double damping, double rotational_damping)
-      : law_(law), dt_(dt), b_(damping), b_rot_(rotational_damping) {}
+  VelocityVerlet(const Law& law, double dt, double damping, double rotational_damping,
+                 int threads = 1)
+      : law_(law), dt_(dt), b_(damping), b_rot_(rotational_damping), buffers_(threads) {}
+
+  int threads() const { return buffers_.threads(); }
 
   double dt() const { return dt_; }
   const Law& law() const { return law_; }
@@ -30,8 +36,9 @@ class VelocityVerlet {
   // Forces of the current positions; builds the neighbour list when it is stale.
   ForceTally evaluate(System& sys) {
     refresh_list(sys);
-    ForceTally t = compute_contact_forces(sys.particles, sys.box, sys.list,
-                                          Law::kTangential ? &sys.history : nullptr, law_, dt_);
+    ForceTally t =
+        compute_contact_forces(sys.particles, sys.box, sys.list,
+                               Law::kTangential ? &sys.history : nullptr, law_, dt_, &buffers_);
     add_damping(sys.particles);
     sys.forces_valid = true;
     return t;
@@ -43,41 +50,50 @@ class VelocityVerlet {
   // One step. new_edge > 0 shrinks the box affinely to that edge [m] after the drift.
   StepReport step(System& sys, double new_edge = 0) {
     Particles& p = sys.particles;
-    const std::size_t n = p.size();
+    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+    const int threads = buffers_.threads();
     const double h = 0.5 * dt_;
-    for (std::size_t i = 0; i < n; ++i) {
+    const double s = new_edge > 0 ? new_edge / sys.box.edge : 1.0;
+    if (new_edge > 0) sys.box.edge = new_edge;
+    const PeriodicBox box = sys.box;
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
       p.vel[i] += p.force[i] * (h * p.inv_mass[i]);
-      p.pos[i] += p.vel[i] * dt_;
+      Vec3 x = p.pos[i] + p.vel[i] * dt_;
+      if (new_edge > 0) x *= s;  // affine remap into the shrunk box
+      p.pos[i] = box.wrap(x);
+      if constexpr (Law::kTangential) p.omega[i] += p.torque[i] * (h * p.inv_inertia[i]);
     }
-    if constexpr (Law::kTangential)
-      for (std::size_t i = 0; i < n; ++i) p.omega[i] += p.torque[i] * (h * p.inv_inertia[i]);
-    if (new_edge > 0) {
-      const double s = new_edge / sys.box.edge;
-      for (Vec3& x : p.pos) x *= s;
-      sys.box.edge = new_edge;
-    }
-    for (Vec3& x : p.pos) x = sys.box.wrap(x);
     StepReport r;
     r.rebuilt = refresh_list(sys);
-    r.tally = compute_contact_forces(p, sys.box, sys.list,
-                                     Law::kTangential ? &sys.history : nullptr, law_, dt_);
-    add_damping(p);
-    double ke = 0, vmax2 = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      p.vel[i] += p.force[i] * (h * p.inv_mass[i]);
-      const double v2 = dot(p.vel[i], p.vel[i]);
-      ke += p.mass[i] * v2;
-      vmax2 = std::max(vmax2, v2);
-    }
-    r.kinetic = 0.5 * ke;
-    r.max_speed2 = vmax2;
-    if constexpr (Law::kTangential) {
-      double kr = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        p.omega[i] += p.torque[i] * (h * p.inv_inertia[i]);
-        kr += dot(p.omega[i], p.omega[i]) / p.inv_inertia[i];
+    r.tally = compute_contact_forces(
+        p, sys.box, sys.list, Law::kTangential ? &sys.history : nullptr, law_, dt_, &buffers_);
+    // Second half kick; kinetic energies are summed per thread block and then in block order
+    // so that a given thread count always gives the same bits.
+    const int blocks = threads;
+    std::vector<double> ke(blocks, 0.0), kr(blocks, 0.0), vmax2(blocks, 0.0);
+#pragma omp parallel num_threads(threads) if (threads > 1)
+    {
+      const int t = threads > 1 ? omp_get_thread_num() : 0;
+      const std::ptrdiff_t lo = n * t / blocks, hi = n * (t + 1) / blocks;
+      double e = 0, er = 0, v2max = 0;
+      for (std::ptrdiff_t i = lo; i < hi; ++i) {
+        damp(p, i);
+        p.vel[i] += p.force[i] * (h * p.inv_mass[i]);
+        const double v2 = dot(p.vel[i], p.vel[i]);
+        e += p.mass[i] * v2;
+        v2max = std::max(v2max, v2);
+        if constexpr (Law::kTangential) {
+          p.omega[i] += p.torque[i] * (h * p.inv_inertia[i]);
+          er += dot(p.omega[i], p.omega[i]) / p.inv_inertia[i];
+        }
       }
-      r.rotational = 0.5 * kr;
+      ke[t] = e, kr[t] = er, vmax2[t] = v2max;
+    }
+    for (int t = 0; t < blocks; ++t) {
+      r.kinetic += 0.5 * ke[t];
+      r.rotational += 0.5 * kr[t];
+      r.max_speed2 = std::max(r.max_speed2, vmax2[t]);
     }
     ++sys.step;
     sys.time += dt_;
@@ -103,19 +119,22 @@ class VelocityVerlet {
     return true;
   }
 
-  void add_damping(Particles& p) const {
-    if (b_ > 0)
-      for (std::size_t i = 0; i < p.size(); ++i) p.force[i] -= p.vel[i] * (b_ * p.mass[i]);
+  // Viscous drag -b m v (and -b_rot I omega) with the half-step velocity, added to the
+  // contact force of particle i; it then enters both half kicks.
+  void damp(Particles& p, std::ptrdiff_t i) const {
+    if (b_ > 0) p.force[i] -= p.vel[i] * (b_ * p.mass[i]);
     if constexpr (Law::kTangential) {
-      if (b_rot_ > 0)
-        for (std::size_t i = 0; i < p.size(); ++i)
-          p.torque[i] -= p.omega[i] * (b_rot_ / p.inv_inertia[i]);
+      if (b_rot_ > 0) p.torque[i] -= p.omega[i] * (b_rot_ / p.inv_inertia[i]);
     }
+  }
+  void add_damping(Particles& p) const {
+    for (std::size_t i = 0; i < p.size(); ++i) damp(p, static_cast<std::ptrdiff_t>(i));
   }
 
   Law law_;
   double dt_, b_, b_rot_;
   NeighbourList old_list_;
+  ThreadBuffers buffers_;
 };
 
 }  // namespace jamlab

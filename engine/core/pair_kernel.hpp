@@ -3,41 +3,45 @@
 // or virtual call per pair. Order per contact follows LAMMPS GRANULAR: normal force, (no
 // contact damping: the paper damps globally), Coulomb limit on the tangential spring,
 // tangential force and torques.
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/neighbour_list.hpp"
 #include "core/particles.hpp"
 #include "core/periodic_box.hpp"
 #include "core/tangential_history.hpp"
+#include "core/thread_buffers.hpp"
 
 namespace jamlab {
 
-// What one force evaluation measured on the way, at no extra pass.
+// What one force evaluation measured on the way, at no extra pass. Only what the run needs
+// every step: the virial trace gives the pressure for the relaxation monitor; the full stress
+// tensor and the elastic energy are read-only computes of the state (snapshot.hpp).
 struct ForceTally {
-  double virial[3][3] = {};  // sum over contacts of branch_a * F_b [N m]
+  double virial_trace = 0;  // sum over contacts of branch . F [N m]
   long contacts = 0;
   double max_overlap_ratio = 0;  // max over contacts of xi / min(R_i, R_j)
   double max_overlap = 0;        // max xi [m]
-  double potential_energy = 0;   // sum of U(xi) [J]
 };
 
-// Contact forces and torques on every particle for the current positions; updates the
-// tangential springs with the relative motion over dt [s] (velocities are those at the
-// half step, as in velocity Verlet).
+// Contact forces of the pairs in rows [begin, end), added into `force` and `torque` (arrays
+// of N, torque unused without tangential forces); updates those rows' springs with the
+// relative motion over dt [s] (velocities are those at the half step, as in velocity Verlet).
 template <class Law>
-ForceTally compute_contact_forces(Particles& p, const PeriodicBox& box, const NeighbourList& nl,
-                                  TangentialHistory* history, const Law& law, double dt) {
+ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
+                                     const NeighbourList& nl, TangentialHistory* history,
+                                     const Law& law, double dt, std::size_t begin, std::size_t end,
+                                     Vec3* force, Vec3* torque) {
   ForceTally t;
-  const std::size_t n = p.size();
-  std::fill(p.force.begin(), p.force.end(), Vec3{});
-  if constexpr (Law::kTangential) std::fill(p.torque.begin(), p.torque.end(), Vec3{});
   const std::uint32_t* row = nl.row_start.data();
   const std::uint32_t* nb = nl.neighbour.data();
-  double v00 = 0, v01 = 0, v02 = 0, v10 = 0, v11 = 0, v12 = 0, v20 = 0, v21 = 0, v22 = 0;
-  double energy = 0, max_ratio = 0, max_xi = 0;
+  double trace = 0, max_xi = 0;
+  double worst_xi = 0, worst_r = 1;  // max xi / r tracked without a division per contact
   long contacts = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     const Vec3 xi_pos = p.pos[i];
     const double ri = p.radius[i];
     Vec3 fi{};
@@ -54,8 +58,9 @@ ForceTally compute_contact_forces(Particles& p, const PeriodicBox& box, const Ne
       }
       const double r = std::sqrt(r2);
       const double xi = 0.5 * (touch - r);
-      const Vec3 nrm = d * (1.0 / r);  // from j to i
-      const double r_eff = 2 * ri * rj / touch;
+      const double inv = 1.0 / (r * touch);  // one division serves 1/r and 1/(R_i + R_j)
+      const Vec3 nrm = d * (touch * inv);    // from j to i
+      const double r_eff = 2 * ri * rj * (r * inv);
       const double fn = law.normal(xi, r_eff);
       Vec3 f = nrm * fn;
       if constexpr (Law::kTangential) {
@@ -65,11 +70,16 @@ ForceTally compute_contact_forces(Particles& p, const PeriodicBox& box, const Ne
         Vec3 s = history->spring[k];
         // Keep the spring in the current tangent plane without changing its length: a rigid
         // rotation of the pair must not create or destroy tangential force.
-        const double s2 = dot(s, s);
-        if (s2 > 0) {
-          s -= nrm * dot(nrm, s);
+        const double sn = dot(nrm, s);
+        if (sn != 0) {
+          s -= nrm * sn;
           const double p2 = dot(s, s);
-          if (p2 > 0) s *= std::sqrt(s2 / p2);
+          // Length restored by sqrt(1 + e), e = sn^2 / p2, which is tiny (the contact turns by
+          // a small angle per step): the series to e^2 is exact to rounding for e < 1e-5.
+          if (p2 > 0) {
+            const double e = sn * sn / p2;
+            s *= e < 1e-5 ? 1 + e * (0.5 - 0.125 * e) : std::sqrt(1 + e);
+          }
         }
         // Mindlin increment dF_t = -k_t (R xi)^1/2 ds with ds = v_t dt / 2 (2s is the
         // relative displacement), paper Eq. (2).
@@ -83,29 +93,60 @@ ForceTally compute_contact_forces(Particles& p, const PeriodicBox& box, const Ne
         f += s;
         const Vec3 tq = cross(nrm, s);  // torque = -a n x F_t on both grains
         ti -= tq * ai;
-        p.torque[j] -= tq * aj;
+        torque[j] -= tq * aj;
       }
       fi += f;
-      p.force[j] -= f;
-      v00 += d.x * f.x, v01 += d.x * f.y, v02 += d.x * f.z;
-      v10 += d.y * f.x, v11 += d.y * f.y, v12 += d.y * f.z;
-      v20 += d.z * f.x, v21 += d.z * f.y, v22 += d.z * f.z;
-      energy += law.energy(xi, r_eff);
+      force[j] -= f;
+      trace += dot(d, f);
       ++contacts;
       max_xi = std::max(max_xi, xi);
-      max_ratio = std::max(max_ratio, xi / std::min(ri, rj));
+      const double r_small = std::min(ri, rj);
+      if (xi * worst_r > worst_xi * r_small) worst_xi = xi, worst_r = r_small;
     }
-    p.force[i] += fi;
-    if constexpr (Law::kTangential) p.torque[i] += ti;
+    force[i] += fi;
+    if constexpr (Law::kTangential) torque[i] += ti;
   }
-  t.virial[0][0] = v00, t.virial[0][1] = v01, t.virial[0][2] = v02;
-  t.virial[1][0] = v10, t.virial[1][1] = v11, t.virial[1][2] = v12;
-  t.virial[2][0] = v20, t.virial[2][1] = v21, t.virial[2][2] = v22;
+  t.virial_trace = trace;
   t.contacts = contacts;
-  t.potential_energy = energy;
   t.max_overlap = max_xi;
-  t.max_overlap_ratio = max_ratio;
+  t.max_overlap_ratio = worst_xi / worst_r;
   return t;
+}
+
+// Contact forces and torques on every particle for the current positions (see
+// accumulate_contact_forces). With several threads each takes a contiguous block of rows
+// holding about the same number of pairs and scatters into a buffer of its own; buffers are
+// summed in thread order, so a given thread count always gives the same bits.
+template <class Law>
+ForceTally compute_contact_forces(Particles& p, const PeriodicBox& box, const NeighbourList& nl,
+                                  TangentialHistory* history, const Law& law, double dt,
+                                  ThreadBuffers* buffers = nullptr) {
+  const std::size_t n = p.size();
+  const int threads = buffers ? buffers->threads() : 1;
+  if (threads <= 1) {
+    std::fill(p.force.begin(), p.force.end(), Vec3{});
+    if constexpr (Law::kTangential) std::fill(p.torque.begin(), p.torque.end(), Vec3{});
+    return accumulate_contact_forces(p, box, nl, history, law, dt, 0, n, p.force.data(),
+                                     Law::kTangential ? p.torque.data() : nullptr);
+  }
+  buffers->prepare(nl, n, Law::kTangential);
+  std::vector<ForceTally> partial(threads);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    partial[t] = accumulate_contact_forces(p, box, nl, history, law, dt, buffers->begin(t),
+                                           buffers->end(t), buffers->force(t), buffers->torque(t));
+#pragma omp barrier
+    buffers->reduce_into(p, Law::kTangential);
+  }
+  ForceTally total;
+  for (const ForceTally& pt : partial) {
+    total.virial_trace += pt.virial_trace;
+    total.contacts += pt.contacts;
+    total.max_overlap = std::max(total.max_overlap, pt.max_overlap);
+    total.max_overlap_ratio = std::max(total.max_overlap_ratio, pt.max_overlap_ratio);
+  }
+  return total;
 }
 
 }  // namespace jamlab

@@ -63,7 +63,7 @@ std::string checkpoint_name(double phi) {
 }
 
 double pressure_of(const ForceTally& t, double volume) {
-  return (t.virial[0][0] + t.virial[1][1] + t.virial[2][2]) / (3 * volume);
+  return t.virial_trace / (3 * volume);
 }
 
 template <class Law>
@@ -88,7 +88,7 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
       "omega dt = {:.3g} at xi = 0.01 R (Verlet limit 2, margin {:.1f}x)",
       law_name, p.size(), sys.phi(), out.dt, out.dt / out.t_ref, out.t_ref,
       omega_dt(scene, out.dt, 0.01), 2 / omega_dt(scene, out.dt, 0.01));
-  VelocityVerlet<Law> vv(law, out.dt, scene.damping, scene.rotational_damping);
+  VelocityVerlet<Law> vv(law, out.dt, scene.damping, scene.rotational_damping, hooks.threads);
   StabilityGuard guard(proto.max_overlap_ratio, p.min_radius(), out.dt, law_name);
   const long long first_step = sys.step;
   StepReport rep;
@@ -199,6 +199,7 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
       out.extras.force[i] = {p.force[i].x, p.force[i].y, p.force[i].z};
     }
     out.omega_dt_end = stiffest_mode_omega(sys, law) * out.dt;
+    out.potential_energy = contact_energy(sys, law);
   }
   thermo.flush();
   out.wall_time =

@@ -31,7 +31,8 @@ struct RunOutcome {
   double phi = 0, edge = 0;  // final volume fraction and box edge [m]
   double pressure = 0;       // contact pressure at the end [Pa]
   double pressure_spread = std::numeric_limits<double>::infinity();
-  double omega_dt_end = 0;  // omega dt of the stiffest contact at the final max overlap
+  double potential_energy = 0;  // elastic energy of the final contacts [J]
+  double omega_dt_end = 0;      // omega dt of the stiffest contact at the final max overlap
   StepReport last;
   std::vector<CheckpointInfo> checkpoints;
   measure::Packing packing;      // final packing (empty when unstable)
@@ -40,6 +41,9 @@ struct RunOutcome {
 
 struct RunHooks {
   const std::atomic<bool>* yield = nullptr;  // set by SIGUSR1: checkpoint and stop
+  // OpenMP threads of the force loop and the integrator. Results are bit-identical for a
+  // given thread count; between counts they differ in the last bits (summation order).
+  int threads = 1;
 };
 
 RunOutcome run_job(const JobSpec& job, const std::string& out_dir, const RunHooks& hooks = {});

@@ -59,10 +59,8 @@ StepReport observe_state(const System& sys, const Law& law) {
   StepReport r;
   for (const measure::Contact& c : pk.contacts) {
     const double f[3] = {c.fn[0] + c.ft[0], c.fn[1] + c.ft[1], c.fn[2] + c.ft[2]};
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) r.tally.virial[a][b] += c.branch[a] * f[b];
+    for (int a = 0; a < 3; ++a) r.tally.virial_trace += c.branch[a] * f[a];
     const double ri = sys.particles.radius[c.i], rj = sys.particles.radius[c.j];
-    r.tally.potential_energy += law.energy(c.overlap, 2 * ri * rj / (ri + rj));
     r.tally.max_overlap = std::max(r.tally.max_overlap, c.overlap);
     r.tally.max_overlap_ratio = std::max(r.tally.max_overlap_ratio, c.overlap / std::min(ri, rj));
     ++r.tally.contacts;
@@ -75,6 +73,28 @@ StepReport observe_state(const System& sys, const Law& law) {
     if (p.rotational()) r.rotational += 0.5 * dot(p.omega[i], p.omega[i]) / p.inv_inertia[i];
   }
   return r;
+}
+
+}  // namespace jamlab
+
+namespace jamlab {
+
+// Elastic energy stored in the contacts, sum of U(xi) [J] (read-only).
+template <class Law>
+double contact_energy(const System& sys, const Law& law) {
+  const Particles& p = sys.particles;
+  double u = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::uint32_t k = sys.list.row_start[i]; k < sys.list.row_start[i + 1]; ++k) {
+      const std::uint32_t j = sys.list.neighbour[k];
+      const Vec3 d = sys.box.minimum_image(p.pos[i] - p.pos[j]);
+      const double touch = p.radius[i] + p.radius[j];
+      const double r2 = dot(d, d);
+      if (r2 >= touch * touch) continue;
+      u += law.energy(0.5 * (touch - std::sqrt(r2)), 2 * p.radius[i] * p.radius[j] / touch);
+    }
+  }
+  return u;
 }
 
 }  // namespace jamlab

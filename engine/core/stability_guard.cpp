@@ -8,7 +8,7 @@
 namespace jamlab {
 
 void StabilityGuard::check(const StepReport& r, long long step) const {
-  const double p = r.tally.virial[0][0] + r.tally.virial[1][1] + r.tally.virial[2][2];
+  const double p = r.tally.virial_trace;
   std::ostringstream msg;
   msg.precision(4);
   const char* advice = "; reduce protocol.dt_fraction (or protocol.dt) or the compression rate";

@@ -37,7 +37,7 @@ nlohmann::json raw_job(const std::string& path) {
   }
 }
 
-int run_command(const std::string& job_path, const std::string& out_dir) {
+int run_command(const std::string& job_path, const std::string& out_dir, int threads) {
   using namespace jamlab;
   std::filesystem::create_directories(out_dir);
   JobSpec job;
@@ -59,6 +59,7 @@ int run_command(const std::string& job_path, const std::string& out_dir) {
   std::signal(SIGUSR1, on_usr1);
   RunHooks hooks;
   hooks.yield = &g_yield;
+  hooks.threads = threads;
   RunOutcome out;
   try {
     out = run_job(job, out_dir, hooks);
@@ -102,6 +103,9 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run JOB.json, writing results into --out DIR");
   run->add_option("job", job_path, "job file (JSON)")->required()->check(CLI::ExistingFile);
   run->add_option("--out", out_dir, "output directory")->required();
+  int threads = 1;
+  run->add_option("--threads", threads, "OpenMP threads (results are bit-identical per count)")
+      ->check(CLI::Range(1, 1024));
   auto* validate = app.add_subcommand("validate", "check a job file without running it");
   validate->add_option("job", job_path, "job file (JSON)")->required()->check(CLI::ExistingFile);
   auto* analyze = app.add_subcommand("analyze", "recompute the measurements of a finished run");
@@ -120,7 +124,7 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
   try {
-    if (*run) return run_command(job_path, out_dir);
+    if (*run) return run_command(job_path, out_dir, threads);
     if (*validate) {
       const jamlab::JobSpec job = jamlab::read_job_file(job_path);
       jamlab::measure::parse_measure_settings(job.measure);

@@ -52,7 +52,7 @@ nlohmann::json result_json(const JobSpec& job, const RunOutcome& out,
   r["max_overlap"] = out.last.tally.max_overlap;
   r["max_overlap_ratio"] = out.last.tally.max_overlap_ratio;
   r["omega_dt"] = out.omega_dt_end;
-  r["potential_energy"] = out.last.tally.potential_energy;
+  r["potential_energy"] = out.potential_energy;
   (void)volume;
   // Scalars the orchestrator stores as columns, taken from the measurements so that the two
   // can never disagree.

@@ -11,6 +11,7 @@
 #include "core/initial_config.hpp"
 #include "core/integrator.hpp"
 #include "core/random_stream.hpp"
+#include "core/snapshot.hpp"
 #include "test_scenes.hpp"
 
 namespace jamlab {
@@ -37,11 +38,11 @@ void check_energy(const Law& law, const SceneSpec& s, double phi) {
         (0.01 * s.radius / t_ref);
   VelocityVerlet<Law> vv(law, dt, 0, 0);
   ForceTally t = vv.evaluate(sys);
-  auto energy = [&](const ForceTally& tally) {
+  auto energy = [&](const ForceTally&) {
     double ke = 0;
     for (std::size_t i = 0; i < sys.particles.size(); ++i)
       ke += 0.5 * sys.particles.mass[i] * dot(sys.particles.vel[i], sys.particles.vel[i]);
-    return ke + tally.potential_energy;
+    return ke + contact_energy(sys, law);
   };
   const double e0 = energy(t);
   ASSERT_GT(t.contacts, static_cast<long>(2 * sys.particles.size()));

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "core/pair_kernel.hpp"
+#include "core/snapshot.hpp"
+#include "measure/stress.hpp"
 #include "test_scenes.hpp"
 
 namespace jamlab {
@@ -34,9 +36,12 @@ void check_lattice(const Law& law, double radius, double overlap_ratio) {
   const double f = law.normal(xi, radius);
   const double v = sys.box.volume();
   EXPECT_EQ(t.contacts, 3L * k * k * k);
+  EXPECT_NEAR(t.virial_trace / (3 * v), f / (a * a), 1e-12 * f / (a * a));
+  // The full tensor, as result.json reports it, from the contacts of the same state.
+  const measure::StressResult s = measure::measure_stress(snapshot(sys, law, 0.0));
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
-      EXPECT_NEAR(t.virial[i][j] / v, i == j ? f / (a * a) : 0.0, 1e-12 * f / (a * a));
+      EXPECT_NEAR(s.contact(i, j), i == j ? f / (a * a) : 0.0, 1e-12 * f / (a * a));
   for (const Vec3& fi : sys.particles.force) EXPECT_LT(norm(fi), 1e-9 * f);  // balanced
 }
 

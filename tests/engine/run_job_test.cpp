@@ -161,3 +161,27 @@ TEST(Relaxation, ClassifiesJammedAboveAndUnjammedBelowRandomClosePacking) {
 
 }  // namespace
 }  // namespace jamlab
+
+namespace jamlab {
+namespace {
+
+// Two threads: the same bits on every run; against one thread only the summation order
+// differs, so the packings agree closely but not bit for bit.
+TEST(Threads, DeterministicForAGivenCountAndCloseAcrossCounts) {
+  test::TempDir dir;
+  const nlohmann::json j = grain_job(2000, 0.63, 0.3);
+  RunHooks two;
+  two.threads = 2;
+  const RunOutcome a = run_job(parse_job(j), dir / "a", two);
+  const RunOutcome b = run_job(parse_job(j), dir / "b", two);
+  const RunOutcome one = run_job(parse_job(j), dir / "one");
+  write_outputs(a, dir / "a");
+  write_outputs(b, dir / "b");
+  expect_same_final_state(dir / "a", dir / "b");
+  EXPECT_EQ(a.pressure, b.pressure);
+  EXPECT_NEAR(a.pressure / one.pressure, 1.0, 0.05);
+  EXPECT_EQ(a.classification, one.classification);
+}
+
+}  // namespace
+}  // namespace jamlab

@@ -15,7 +15,7 @@ namespace {
 
 std::string worker() {
   const char* bin = std::getenv("JAMLAB_BIN");
-  return std::string(bin ? bin : "build/bin") + "/jamlab-worker";
+  return std::string(bin ? bin : JAMLAB_BIN_DIR) + "/jamlab-worker";
 }
 
 int run(const std::string& args, const std::string& log) {

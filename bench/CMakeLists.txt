@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(jamlab-bench relax_benchmark.cpp prepared_packing.cpp)
+target_link_libraries(jamlab-bench PRIVATE jamlab_core benchmark::benchmark)

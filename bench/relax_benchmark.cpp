@@ -1,0 +1,100 @@
+// jamlab-bench: particle-steps per second of relaxation at constant volume for the standard
+// scenes (issue 2 and 5), and memory per particle. Packings are compressed once and cached
+// in $JAMLAB_BENCH_CACHE (default build/bench-cache).
+#include <benchmark/benchmark.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <limits>
+
+#include "core/integrator.hpp"
+#include "core/scene_physics.hpp"
+#include "prepared_packing.hpp"
+
+namespace jamlab::bench {
+namespace {
+
+std::string cache_dir() {
+  const char* c = std::getenv("JAMLAB_BENCH_CACHE");
+  return c ? c : "build/bench-cache";
+}
+
+double bytes_per_particle(const System& sys) {
+  const Particles& p = sys.particles;
+  const double n = static_cast<double>(p.size());
+  double bytes =
+      (p.pos.capacity() + p.vel.capacity() + p.force.capacity() + p.omega.capacity() +
+       p.torque.capacity()) *
+          sizeof(Vec3) +
+      (p.radius.capacity() + p.mass.capacity() + p.inv_mass.capacity() + p.inv_inertia.capacity()) *
+          sizeof(double);
+  bytes += (sys.list.neighbour.capacity() + sys.list.row_start.capacity()) * sizeof(std::uint32_t);
+  bytes += sys.history.spring.capacity() * sizeof(Vec3);
+  bytes += n * sizeof(Vec3);  // the list's reference positions
+  return bytes / n;
+}
+
+template <class Law>
+void relax(benchmark::State& state, const Scene& scene, Law (*make)(const SceneSpec&),
+           int threads) {
+  JobSpec spec;
+  System sys = prepared(scene, cache_dir(), &spec);
+  const Law law = make(spec.scene);
+  VelocityVerlet<Law> vv(law, time_step(spec.scene, spec.protocol), spec.scene.damping, 0, threads);
+  double mean_r = 0;
+  for (double r : sys.particles.radius) mean_r += r;
+  sys.list.set_skin(spec.protocol.skin * 2 * mean_r / sys.particles.size());
+  vv.prepare(sys);
+  long long steps = 0;
+  for (auto _ : state) {
+    for (int k = 0; k < 100; ++k) vv.step(sys);
+    steps += 100;
+  }
+  const double n = static_cast<double>(sys.particles.size());
+  state.counters["particle_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps) * n, benchmark::Counter::kIsRate);
+  state.counters["bytes_per_particle"] = bytes_per_particle(sys);
+  state.counters["pairs_per_particle"] = static_cast<double>(sys.list.pairs()) / n;
+  state.counters["phi"] = sys.phi();
+  state.counters["threads"] = threads;
+}
+
+HertzFrictionless frictionless(const SceneSpec& s) {
+  HertzFrictionless h;
+  h.kn = make_hertz_normal(s).kn;
+  return h;
+}
+
+template <class Law>
+void add(const Scene& scene, Law (*make)(const SceneSpec&), int threads) {
+  const std::string name = "relax/" + scene.name + "/threads:" + std::to_string(threads);
+  benchmark::RegisterBenchmark(
+      name.c_str(), [scene, make, threads](benchmark::State& s) { relax(s, scene, make, threads); })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+}
+
+void register_all() {
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int threads : {1, 2}) {
+    add(glass_beads(10000, 0.3, 0.64), &make_hertz_mindlin<true>, threads);
+    add(glass_beads(10000, 0, 0.64), &frictionless, threads);
+    add(glass_beads(10000, inf, 0.60), &make_hertz_mindlin<false>, threads);
+    add(silicone_droplets(10000, 0.66), &make_emulsion_nonlinear, threads);
+  }
+  // Scale: cost per particle-step from 1e3 to 1e6 grains.
+  for (long long n : {1000LL, 100000LL, 1000000LL})
+    add(glass_beads(n, 0.3, 0.64), &make_hertz_mindlin<true>, 1);
+}
+
+}  // namespace
+}  // namespace jamlab::bench
+
+int main(int argc, char** argv) {
+  spdlog::set_level(spdlog::level::warn);
+  jamlab::bench::register_all();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
