@@ -55,8 +55,9 @@ struct EmulsionNonlinear {
   static constexpr double kL0 = 1e-6;  // [m]
   double sigma = 0;                    // interfacial tension [N/m]
 
+  // (R/l0)^0.28 (xi/l0)^1.28 = (xi/l0) (R xi / l0^2)^0.28: one pow per contact, not two.
   double normal(double xi, double r_eff) const {
-    return 1.23 * sigma * kL0 * std::pow(r_eff / kL0, 0.28) * std::pow(xi / kL0, 1.28);
+    return 1.23 * sigma * xi * std::pow(r_eff * xi * (1 / (kL0 * kL0)), 0.28);
   }
   double energy(double xi, double r_eff) const { return 2.0 * normal(xi, r_eff) * xi / 2.28; }
   double stiffness(double xi, double r_eff) const { return 0.5 * 1.28 * normal(xi, r_eff) / xi; }

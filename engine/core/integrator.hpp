@@ -31,6 +31,8 @@ class VelocityVerlet {
   int threads() const { return buffers_.threads(); }
 
   double dt() const { return dt_; }
+  // For FIRE's adaptive step; frictionless laws only (springs integrate over dt).
+  void set_dt(double dt) { dt_ = dt; }
   const Law& law() const { return law_; }
 
   // Forces of the current positions; builds the neighbour list when it is stale.

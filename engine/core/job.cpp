@@ -119,6 +119,12 @@ ProtocolSpec parse_protocol(JsonFields f, const SceneSpec& scene, const std::str
     p.relax.max_steps = r.integer("max_steps", 1'000'000, 0, 1'000'000'000'000);
     p.relax.pressure_floor = r.number("pressure_floor", default_pressure_floor(scene), 0, kInf);
     p.relax.kinetic_floor = r.number("kinetic_floor", default_kinetic_floor(scene), 0, kInf);
+    p.relax.method = r.choice("method", "damped_md", {"damped_md", "fire"});
+    if (p.relax.method == "fire" && scene.frictional())
+      throw InputError(r.path("method"),
+                       "\"fire\" minimises an energy, which frictional (path-dependent) contacts "
+                       "do not have; use \"damped_md\" or friction 0");
+    p.relax.force_tolerance = r.number("force_tolerance", 1e-6, 0, 1, true, false);
     r.finish();
   } else {
     p.steps = f.integer("steps", std::nullopt, 0, 1'000'000'000'000);
@@ -225,7 +231,9 @@ nlohmann::json JobSpec::resolved() const {
                    {"tolerance", p.relax.tolerance},
                    {"max_steps", p.relax.max_steps},
                    {"pressure_floor", p.relax.pressure_floor},
-                   {"kinetic_floor", p.relax.kinetic_floor}};
+                   {"kinetic_floor", p.relax.kinetic_floor},
+                   {"method", p.relax.method},
+                   {"force_tolerance", p.relax.force_tolerance}};
   } else {
     pr["steps"] = p.steps;
   }

@@ -31,11 +31,13 @@ struct SceneSpec {
 };
 
 struct RelaxSpec {
-  long long window = 20000;       // steps over which the pressure must stay put
-  double tolerance = 1e-3;        // allowed relative spread of the pressure over the window
-  long long max_steps = 1000000;  // then status not_converged
-  double pressure_floor = 0;      // [Pa] below it the pressure counts as zero
-  double kinetic_floor = 0;       // [J per particle] below it the packing is at rest
+  std::string method = "damped_md";  // damped_md (the paper's) | fire (frictionless only)
+  double force_tolerance = 1e-6;     // fire: residual force / mean contact force at the end
+  long long window = 20000;          // steps over which the pressure must stay put
+  double tolerance = 1e-3;           // allowed relative spread of the pressure over the window
+  long long max_steps = 1000000;     // then status not_converged
+  double pressure_floor = 0;         // [Pa] below it the pressure counts as zero
+  double kinetic_floor = 0;          // [J per particle] below it the packing is at rest
 };
 
 struct StartSpec {

@@ -10,6 +10,7 @@
 
 #include "core/checkpoint.hpp"
 #include "core/errors.hpp"
+#include "core/fire_minimizer.hpp"
 #include "core/force_laws.hpp"
 #include "core/initial_config.hpp"
 #include "core/relaxation_monitor.hpp"
@@ -66,6 +67,53 @@ double pressure_of(const ForceTally& t, double volume) {
   return t.virial_trace / (3 * volume);
 }
 
+// The paper's relaxation: damped MD at constant volume until RelaxationMonitor decides.
+template <class Advance, class Yielded>
+void relax_with_damped_md(System& sys, const Particles& p, const RelaxSpec& spec, StepReport& rep,
+                          Advance& advance, Yielded& yielded, RunOutcome& out) {
+  RelaxationMonitor monitor(spec, static_cast<long long>(p.size()));
+  auto verdict = RelaxationMonitor::Verdict::kContinue;
+  if (!yielded())
+    verdict =
+        monitor.observe(pressure_of(rep.tally, sys.box.volume()), rep.kinetic + rep.rotational);
+  while (verdict == RelaxationMonitor::Verdict::kContinue && !yielded()) {
+    advance(0);
+    verdict =
+        monitor.observe(pressure_of(rep.tally, sys.box.volume()), rep.kinetic + rep.rotational);
+  }
+  out.relax_steps = monitor.steps();
+  out.pressure_spread = monitor.spread();
+  const double pr = pressure_of(rep.tally, sys.box.volume());
+  using V = RelaxationMonitor::Verdict;
+  if (verdict == V::kJammed) {
+    out.classification = "jammed";
+  } else if (verdict == V::kUnjammed) {
+    out.classification = "unjammed";
+  } else {
+    out.status = "not_converged";
+    out.classification = pr > spec.pressure_floor ? "jammed" : "unjammed";
+    out.message =
+        "pressure still changing after relax.max_steps = " + std::to_string(spec.max_steps) +
+        " steps (spread " + std::to_string(out.pressure_spread) + " over the window)";
+  }
+}
+
+template <class Law, class OnStep>
+void relax_with_fire(System& sys, VelocityVerlet<Law>& vv, const RelaxSpec& spec,
+                     double mean_diameter, OnStep& on_step, RunOutcome& out) {
+  const FireOutcome f = fire_minimize(sys, vv, spec, mean_diameter, on_step);
+  out.relax_steps = f.steps;
+  using V = FireOutcome::Verdict;
+  if (f.verdict == V::kExhausted) {
+    out.status = "not_converged";
+    out.message = "FIRE residual force " + std::to_string(f.residual) +
+                  " of the mean contact force after relax.max_steps";
+  }
+  const double pr = f.last.tally.virial_trace / (3 * sys.box.volume());
+  out.classification =
+      f.verdict == V::kUnjammed || pr < spec.pressure_floor ? "unjammed" : "jammed";
+}
+
 template <class Law>
 RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_dir,
                     const RunHooks& hooks) {
@@ -106,6 +154,11 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
     out.checkpoints.push_back({phi, sys.step, name});
   };
   auto yielded = [&]() { return hooks.yield && hooks.yield->load(); };
+  auto advance_hook = [&](const StepReport& r) {
+    rep = r;
+    guard.check(rep, sys.step);
+    if (thermo.due(sys.step)) thermo.write(sys, rep, pressure_of(rep.tally, sys.box.volume()));
+  };
   auto advance = [&](double new_edge) {
     rep = vv.step(sys, new_edge);
     guard.check(rep, sys.step);
@@ -137,30 +190,14 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
           ++next_mark;
         }
       }
-      RelaxationMonitor monitor(proto.relax, static_cast<long long>(p.size()));
-      auto verdict = RelaxationMonitor::Verdict::kContinue;
-      if (!yielded())
-        verdict =
-            monitor.observe(pressure_of(rep.tally, sys.box.volume()), rep.kinetic + rep.rotational);
-      while (verdict == RelaxationMonitor::Verdict::kContinue && !yielded()) {
-        advance(0);
-        verdict =
-            monitor.observe(pressure_of(rep.tally, sys.box.volume()), rep.kinetic + rep.rotational);
-      }
-      out.relax_steps = monitor.steps();
-      out.pressure_spread = monitor.spread();
-      const double pr = pressure_of(rep.tally, sys.box.volume());
-      using V = RelaxationMonitor::Verdict;
-      if (verdict == V::kJammed) {
-        out.classification = "jammed";
-      } else if (verdict == V::kUnjammed) {
-        out.classification = "unjammed";
+      if constexpr (!Law::kTangential) {
+        if (proto.relax.method == "fire") {
+          relax_with_fire(sys, vv, proto.relax, 2 * mean_radius, advance_hook, out);
+        } else {
+          relax_with_damped_md(sys, p, proto.relax, rep, advance, yielded, out);
+        }
       } else {
-        out.status = "not_converged";
-        out.classification = pr > proto.relax.pressure_floor ? "jammed" : "unjammed";
-        out.message = "pressure still changing after relax.max_steps = " +
-                      std::to_string(proto.relax.max_steps) + " steps (spread " +
-                      std::to_string(out.pressure_spread) + " over the window)";
+        relax_with_damped_md(sys, p, proto.relax, rep, advance, yielded, out);
       }
     } else {
       for (long long s = 0; s < proto.steps && !yielded(); ++s) advance(0);

@@ -74,6 +74,11 @@ TEST(JobParse, TypeAndKeyErrorsNameTheField) {
       },
       "protocol.start.path", "/nope");
   expect_refused([](auto& j) { j.erase("scene"); }, "scene", "required");
+  expect_refused(
+      [](auto& j) {
+        j["protocol"]["relax"] = {{"method", "fire"}};
+      },
+      "protocol.relax.method", "frictional");
   expect_refused([](auto& j) { j["scene"]["n"] = 100000000; }, "scene.n", "GB");
 }
 

@@ -185,3 +185,64 @@ TEST(Threads, DeterministicForAGivenCountAndCloseAcrossCounts) {
 
 }  // namespace
 }  // namespace jamlab
+
+namespace jamlab {
+namespace {
+
+// A user's own configuration: two glass beads approaching head-on, read from extended XYZ
+// with their velocities; after the impact they fly apart with the same speed (no damping).
+TEST(ExtxyzStart, TwoBodyImpactFromAUserFile) {
+  test::TempDir dir;
+  measure::Packing pk;
+  const double r = 1e-4, gap = 1e-6, v = 0.5;
+  pk.box = 40 * r;
+  pk.position = {{20 * r - r - gap, 20 * r, 20 * r}, {20 * r + r + gap, 20 * r, 20 * r}};
+  pk.velocity = {{v, 0, 0}, {-v, 0, 0}};
+  pk.radius = {r, r};
+  pk.mass = {1, 1};  // ignored: masses follow from the scene's density
+  measure::write_extxyz(dir / "pair.extxyz", pk, {});
+  const nlohmann::json j = {
+      {"scene", {{"material", "glass_beads"}, {"n", 2}, {"damping", 0}, {"friction", 0.3}}},
+      {"protocol",
+       {{"kind", "run"},
+        {"steps", 4000},
+        {"dt_fraction", 0.02},
+        {"start", {{"kind", "extxyz"}, {"path", dir / "pair.extxyz"}}}}}};
+  const RunOutcome out = run_job(parse_job(j), dir / "out");
+  ASSERT_EQ(out.status, "converged") << out.message;
+  ASSERT_EQ(out.packing.velocity.size(), 2u);
+  EXPECT_NEAR(out.packing.velocity[0][0] / -v, 1.0, 1e-4);  // bounced back
+  EXPECT_NEAR(out.packing.velocity[1][0] / v, 1.0, 1e-4);
+  EXPECT_TRUE(out.packing.contacts.empty());  // separated again
+}
+
+}  // namespace
+}  // namespace jamlab
+
+namespace jamlab {
+namespace {
+
+// FIRE and damped MD relax the same compressed droplets to the same packing, FIRE in fewer
+// steps; below jamming FIRE finds the unjammed answer.
+TEST(Fire, AgreesWithDampedMdAndClassifiesBothSides) {
+  test::TempDir dir;
+  nlohmann::json md = droplet_job(500, 0.67);
+  md["protocol"]["relax"] = {{"window", 2000}, {"max_steps", 200000}};
+  nlohmann::json fire = md;
+  fire["protocol"]["relax"]["method"] = "fire";
+  const RunOutcome a = run_job(parse_job(md), dir / "md");
+  const RunOutcome b = run_job(parse_job(fire), dir / "fire");
+  ASSERT_EQ(a.classification, "jammed");
+  ASSERT_EQ(b.classification, "jammed");
+  EXPECT_EQ(b.status, "converged") << b.message;
+  EXPECT_NEAR(b.pressure / a.pressure, 1.0, 0.03);
+  EXPECT_LT(b.relax_steps, a.relax_steps);
+  nlohmann::json below = fire;
+  below["protocol"]["phi"] = 0.58;
+  const RunOutcome c = run_job(parse_job(below), dir / "below");
+  EXPECT_EQ(c.classification, "unjammed");
+  EXPECT_EQ(c.status, "converged");
+}
+
+}  // namespace
+}  // namespace jamlab
