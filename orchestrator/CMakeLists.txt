@@ -1,0 +1,56 @@
+include(${CMAKE_CURRENT_SOURCE_DIR}/embed_schema.cmake)
+set(JAMLAB_SCHEMA_CPP ${CMAKE_BINARY_DIR}/generated/orchestrator/embedded_migrations.cpp)
+jamlab_embed_schema(${JAMLAB_SCHEMA_CPP} ${CMAKE_SOURCE_DIR}/schema)
+
+add_library(jamlab_orch STATIC
+  db/db.cpp
+  db/migrations.cpp
+  ${JAMLAB_SCHEMA_CPP}
+  util/sha256.cpp
+  util/canonical_json.cpp
+  util/json_path.cpp
+  util/clock.cpp
+  util/atomic_file.cpp
+  study/study_parser.cpp
+  study/job_builder.cpp
+  logic/bisection.cpp
+  logic/power_law_fit.cpp
+  exec/local_executor.cpp
+  exec/dry_run_executor.cpp
+  exec/fake_executor.cpp
+  exec/attempt_verdict.cpp
+  exec/worker_preflight.cpp
+  store/result_file.cpp
+  store/event_log.cpp
+  store/study_registry.cpp
+  store/job_store.cpp
+  store/result_ingest.cpp
+  control/grid_controller.cpp
+  control/bisection_controller.cpp
+  control/scaling_controller.cpp
+  control/make_controllers.cpp
+  sched/progress.cpp
+  sched/build_info.cpp
+  sched/scheduler.cpp
+  cli/open_database.cpp
+  cli/run_command.cpp
+  cli/status_command.cpp
+  cli/report_command.cpp
+  cli/export_command.cpp
+)
+target_include_directories(jamlab_orch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(jamlab_orch PUBLIC SQLite::SQLite3 Eigen3::Eigen nlohmann_json::nlohmann_json
+  spdlog::spdlog CLI11::CLI11 Threads::Threads)
+# Events name what they refer to with designated initializers ({.job = id}); the others are
+# meant to stay empty.
+target_compile_options(jamlab_orch PRIVATE -Wno-missing-field-initializers)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
+target_compile_definitions(jamlab_orch PRIVATE
+  JAMLAB_ORCH_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
+
+# GCC 12 warns inside its own AVX-512 intrinsics when Eigen is built with -march=native.
+set_source_files_properties(logic/power_law_fit.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+
+add_executable(jamlab cli/main.cpp)
+target_link_libraries(jamlab PRIVATE jamlab_orch)

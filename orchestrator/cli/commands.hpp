@@ -1,0 +1,38 @@
+#pragma once
+// The subcommands of `jamlab`; each returns the process exit code.
+#include <atomic>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace jamlab::orch {
+
+struct RunArgs {
+  std::filesystem::path study;
+  std::filesystem::path db;
+  std::optional<int> jobs;
+  std::string executor = "local";
+  std::optional<std::filesystem::path> worker;
+  std::optional<std::filesystem::path> runs_dir;
+  bool new_version = false;
+  std::string command_line;
+};
+
+// Exit codes of `jamlab run`.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitError = 1;
+inline constexpr int kExitBadStudy = 2;
+inline constexpr int kExitRefused = 3;     // study conflict, database busy or too new
+inline constexpr int kExitIncomplete = 4;  // finished with failed jobs
+inline constexpr int kExitInterrupted = 130;
+
+int run_command(const RunArgs& args, const std::atomic<bool>& interrupt);
+int status_command(const std::filesystem::path& db);
+int report_command(const std::filesystem::path& db);
+int export_command(const std::filesystem::path& db, const std::string& table);
+int validate_command(const std::filesystem::path& study);
+
+// Where jamlab-worker is: --worker, $JAMLAB_WORKER, or beside this executable.
+std::filesystem::path find_worker(const std::optional<std::filesystem::path>& given);
+
+}  // namespace jamlab::orch

@@ -1,0 +1,87 @@
+// jamlab: the study orchestrator (run, status, report, export, validate).
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "db/db_error.hpp"
+
+namespace {
+
+std::atomic<bool> g_interrupt{false};
+
+extern "C" void on_signal(int) {
+  // A second Ctrl-C while the first is being handled means "now".
+  if (g_interrupt.exchange(true)) std::_Exit(jamlab::orch::kExitInterrupted);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace jamlab::orch;
+  CLI::App app{"jamlab: event-driven study orchestrator for jamming simulations"};
+  app.require_subcommand(1);
+  std::string level = "info";
+  app.add_option("--log-level", level, "trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+
+  RunArgs run;
+  int jobs = 0;
+  auto* run_cmd = app.add_subcommand("run", "run (or continue) a study");
+  run_cmd->add_option("study", run.study, "study JSON file")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("--db", run.db, "SQLite database file (created if missing)")->required();
+  run_cmd->add_option("--jobs,-j", jobs, "workers at once (default: cores / threads per worker)")
+      ->check(CLI::PositiveNumber);
+  run_cmd->add_option("--executor", run.executor, "local or dry-run")
+      ->check(CLI::IsMember({"local", "dry-run"}));
+  std::string worker, runs_dir;
+  run_cmd->add_option("--worker", worker, "path of jamlab-worker (default: beside jamlab)");
+  run_cmd->add_option("--runs-dir", runs_dir, "attempt directories (default: DB-stem-runs/)");
+  run_cmd->add_flag("--new-version", run.new_version,
+                    "accept a changed study as a new version instead of refusing it");
+
+  std::string db, table;
+  auto* status_cmd = app.add_subcommand("status", "jobs per state, bisection brackets, ETA");
+  status_cmd->add_option("--db", db, "database")->required();
+  auto* report_cmd = app.add_subcommand("report", "Table I-style results beside the paper's");
+  report_cmd->add_option("--db", db, "database")->required();
+  auto* export_cmd = app.add_subcommand("export", "a table or view as CSV on stdout");
+  export_cmd->add_option("--db", db, "database")->required();
+  export_cmd->add_option("--table", table, "table or view name")->required();
+  bool csv = true;
+  export_cmd->add_flag("--csv", csv, "CSV output (the only format)");
+  std::string study_file;
+  auto* validate_cmd = app.add_subcommand("validate", "check a study file without running it");
+  validate_cmd->add_option("study", study_file, "study JSON file")->required();
+
+  CLI11_PARSE(app, argc, argv);
+  auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  auto logger = std::make_shared<spdlog::logger>("jamlab", sink);
+  spdlog::set_default_logger(logger);
+  spdlog::set_level(spdlog::level::from_str(level));
+  spdlog::set_pattern("%H:%M:%S %^%l%$ %v");
+
+  try {
+    if (*run_cmd) {
+      if (jobs > 0) run.jobs = jobs;
+      if (!worker.empty()) run.worker = worker;
+      if (!runs_dir.empty()) run.runs_dir = runs_dir;
+      for (int i = 0; i < argc; ++i) run.command_line += (i ? " " : "") + std::string(argv[i]);
+      std::signal(SIGINT, on_signal);
+      std::signal(SIGTERM, on_signal);
+      return run_command(run, g_interrupt);
+    }
+    if (*status_cmd) return status_command(db);
+    if (*report_cmd) return report_command(db);
+    if (*export_cmd) return export_command(db, table);
+    if (*validate_cmd) return validate_command(study_file);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitError;
+  }
+  return kExitError;
+}

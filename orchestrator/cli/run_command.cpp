@@ -1,0 +1,112 @@
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <iostream>
+#include <thread>
+
+#include "cli/commands.hpp"
+#include "cli/open_database.hpp"
+#include "exec/dry_run_executor.hpp"
+#include "exec/local_executor.hpp"
+#include "exec/worker_preflight.hpp"
+#include "sched/scheduler.hpp"
+#include "study/study_parser.hpp"
+
+namespace jamlab::orch {
+
+std::filesystem::path find_worker(const std::optional<std::filesystem::path>& given) {
+  if (given) return *given;
+  if (const char* env = std::getenv("JAMLAB_WORKER")) return env;
+  std::error_code ec;
+  auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return (ec ? std::filesystem::path(".") : self.parent_path()) / "jamlab-worker";
+}
+
+int validate_command(const std::filesystem::path& file) {
+  try {
+    Study s = load_study(file);
+    std::size_t n = 0;
+    for (const auto& st : s.stages) n += st.combinations.size();
+    std::cout << file.string() << ": ok (study '" << s.name << "', " << s.stages.size()
+              << " stages, " << n << " grid points/histories)\n";
+    return kExitOk;
+  } catch (const StudyError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadStudy;
+  }
+}
+
+int run_command(const RunArgs& a, const std::atomic<bool>& interrupt) {
+  Study study;
+  try {
+    study = load_study(a.study);
+  } catch (const StudyError& e) {
+    spdlog::error("{}: {}", a.study.string(), e.what());
+    return kExitBadStudy;
+  }
+  unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  int slots =
+      a.jobs.value_or(std::max(1, static_cast<int>(cores) / study.execution.threads_per_worker));
+  auto worker = find_worker(a.worker);
+  SchedulerOptions opt;
+  opt.slots = slots;
+  opt.allow_new_version = a.new_version;
+  opt.command = a.command_line;
+  opt.interrupt = &interrupt;
+  opt.runs_dir = a.runs_dir.value_or(a.db.parent_path() / (a.db.stem().string() + "-runs"));
+  if (opt.runs_dir.is_relative()) opt.runs_dir = std::filesystem::absolute(opt.runs_dir);
+  Progress progress(::isatty(2) && spdlog::get_level() <= spdlog::level::info);
+  opt.progress = &progress;
+
+  std::unique_ptr<Executor> exec;
+  if (a.executor == "local") {
+    if (::access(worker.c_str(), X_OK) != 0) {
+      spdlog::error(
+          "worker {} is not an executable file (build target jamlab-worker, or pass --worker)",
+          worker.string());
+      return kExitError;
+    }
+    auto problems = preflight_jobs(study, worker, opt.runs_dir / "preflight");
+    if (!problems.empty()) {
+      for (const auto& p : problems) spdlog::error("{}: {}", a.study.string(), p);
+      return kExitBadStudy;
+    }
+    exec = std::make_unique<LocalExecutor>(worker);
+  } else if (a.executor == "dry-run") {
+    exec = std::make_unique<DryRunExecutor>(worker, std::cout);
+  } else {
+    spdlog::error("--executor: '{}': unknown (local or dry-run)", a.executor);
+    return kExitError;
+  }
+  std::unique_ptr<Db> db;
+  try {
+    db = open_database(a.db, false);
+  } catch (const DbError& e) {
+    spdlog::error("{}", e.what());
+    return kExitRefused;
+  }
+  try {
+    Scheduler sched(*db, study, *exec, opt);
+    if (!exec->executes()) {
+      int n = sched.plan();
+      std::cout << "# " << n << " job(s) would start now; bisection and scaling stages add more "
+                << "as results arrive. Nothing was recorded.\n";
+      return kExitOk;
+    }
+    spdlog::info("study '{}': {} stage(s), {} worker(s) at once, runs in {}", study.name,
+                 study.stages.size(), slots, opt.runs_dir.string());
+    RunSummary s = sched.run();
+    if (s.interrupted) return kExitInterrupted;
+    spdlog::info("study '{}' finished: {} jobs, {} done, {} failed", study.name, s.jobs_total,
+                 s.jobs_done, s.jobs_failed);
+    return s.jobs_failed > 0 ? kExitIncomplete : kExitOk;
+  } catch (const StudyConflict& e) {
+    spdlog::error("{}", e.what());
+    return kExitRefused;
+  } catch (const DatabaseBusy& e) {
+    spdlog::error("{}", e.what());
+    return kExitRefused;
+  }
+}
+
+}  // namespace jamlab::orch

@@ -1,0 +1,85 @@
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "cli/open_database.hpp"
+#include "sched/progress.hpp"
+#include "util/clock.hpp"
+
+namespace jamlab::orch {
+
+int status_command(const std::filesystem::path& file) {
+  std::unique_ptr<Db> db;
+  try {
+    db = open_database(file, true);
+  } catch (const DbError& e) {
+    spdlog::error("{}", e.what());
+    return kExitError;
+  }
+  Db& d = *db;
+  Statement studies(d, "SELECT id, name, version, created_at FROM studies ORDER BY id");
+  while (studies.step()) {
+    std::int64_t sid = studies.int64(0);
+    std::cout << fmt::format("study {} (version {}, created {})\n", studies.text(1),
+                             studies.int64(2), studies.text(3));
+    std::cout << fmt::format("  {:<20} {:<10} {:<9} {:>7} {:>7} {:>7} {:>7}\n", "stage", "kind",
+                             "status", "pending", "running", "done", "failed");
+    Statement st(
+        d,
+        "SELECT st.name, st.kind, st.status, SUM(j.state='pending'), SUM(j.state='running'),"
+        " SUM(j.state='done'), SUM(j.state='failed') FROM stages st LEFT JOIN job_uses u"
+        " ON u.stage_id=st.id LEFT JOIN jobs j ON j.id=u.job_id WHERE st.study_id=?"
+        " GROUP BY st.id ORDER BY st.idx");
+    st.bind(1, sid);
+    while (st.step())
+      std::cout << fmt::format("  {:<20} {:<10} {:<9} {:>7} {:>7} {:>7} {:>7}\n", st.text(0),
+                               st.text(1), st.text(2), st.opt_int64(3).value_or(0),
+                               st.opt_int64(4).value_or(0), st.opt_int64(5).value_or(0),
+                               st.opt_int64(6).value_or(0));
+    Statement b(d,
+                "SELECT label, status, lo, hi, probes, max_probes, phi_c, anomalies, message"
+                " FROM v_phi_c v JOIN studies s ON s.name=v.study AND s.version=v.version"
+                " WHERE s.id=? ORDER BY history_id");
+    b.bind(1, sid);
+    bool header = false;
+    while (b.step()) {
+      if (!header) std::cout << "  bisections:\n", header = true;
+      auto phi_c = b.opt_real(6);
+      std::cout << fmt::format(
+          "    {:<40} {:<10} [{:.6f}, {:.6f}] width {:.2g}  {}/{} probes{}{}{}\n", b.text(0),
+          b.text(1), b.real(2), b.real(3), b.real(3) - b.real(2), b.int64(4), b.int64(5),
+          phi_c ? fmt::format("  phi_c {:.6f}", *phi_c) : "",
+          b.int64(7) ? fmt::format("  ANOMALIES {}", b.int64(7)) : "",
+          b.is_null(8) ? "" : "  (" + b.text(8) + ")");
+    }
+  }
+  Statement fails(d, "SELECT failure_reason, COUNT(*) FROM jobs WHERE state='failed' GROUP BY 1");
+  while (fails.step()) std::cout << fmt::format("failed: {} x {}\n", fails.int64(1), fails.text(0));
+  Statement sess(d,
+                 "SELECT pid, host, heartbeat_at, slots FROM sessions WHERE ended_at IS NULL"
+                 " ORDER BY id DESC LIMIT 1");
+  int slots = 1;
+  if (sess.step()) {
+    slots = static_cast<int>(sess.int64(3));
+    double age = now_seconds() - parse_iso(sess.text(2));
+    std::cout << fmt::format("orchestrator: pid {} on {}, heartbeat {} ago ({} slots)\n",
+                             sess.int64(0), sess.text(1), format_duration(age), slots);
+  } else {
+    std::cout << "orchestrator: none running\n";
+  }
+  Statement eta(d,
+                "SELECT AVG((julianday(ended_at)-julianday(started_at))*86400.0),"
+                " (SELECT COUNT(*) FROM jobs WHERE state IN ('pending','running')) FROM attempts"
+                " WHERE state='succeeded'");
+  eta.step();
+  if (auto avg = eta.opt_real(0))
+    std::cout << fmt::format(
+        "ETA for the {} queued jobs: {} (mean job {}; bisections add more)\n", eta.int64(1),
+        format_duration(*avg * std::ceil(eta.int64(1) / double(slots))), format_duration(*avg));
+  return kExitOk;
+}
+
+}  // namespace jamlab::orch

@@ -1,0 +1,21 @@
+#pragma once
+#include "control/stage_controller.hpp"
+
+namespace jamlab::orch {
+
+// For each history whose bisection has a phi_c: packings at phi_c + dphi, then the joint
+// power-law fit, once with phi_c free and once fixed at the bisection's value.
+class ScalingController : public StageController {
+ public:
+  ScalingController(const StudyContext& ctx, const Stage& stage) : ctx_(ctx), stage_(stage) {}
+  void reconcile(Store& store) override;
+  int expected_more_jobs(Store& store) override;
+
+ private:
+  void fit(Store& store, std::int64_t stage_id, std::int64_t history_id, const std::string& label,
+           double phi_c);
+  const StudyContext& ctx_;
+  const Stage& stage_;
+};
+
+}  // namespace jamlab::orch

@@ -1,0 +1,73 @@
+#pragma once
+// How attempts run: the scheduler decides what runs, an Executor decides where and how.
+// Implementations: LocalExecutor (child processes), DryRunExecutor (prints what it would do),
+// FakeExecutor (tests: scripted outcomes, simulated time). A batch executor (Slurm) fits the
+// same shape: launch returns an external id, wait polls the queue, reattach finds a job from a
+// previous orchestrator by that id, and yield asks jobs to checkpoint before stopping.
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace jamlab::orch {
+
+struct LaunchRequest {
+  std::int64_t attempt_id = 0;
+  std::string job_hash;
+  int attempt_number = 1;
+  std::filesystem::path job_file;  // job.json, already written atomically
+  std::filesystem::path work_dir;  // the worker's --out; result.json appears here
+  int threads = 1;
+  double timeout_s = 0;  // 0: none
+  std::optional<std::filesystem::path> resume_checkpoint;
+};
+
+struct LaunchInfo {
+  std::string host;
+  std::optional<std::int64_t> pid;
+  std::string external_id;  // batch system job id; empty for local processes
+};
+
+// What a previous orchestrator recorded about an attempt it left running.
+struct AttemptRecord {
+  std::int64_t attempt_id = 0;
+  std::string job_hash;
+  int number = 1;
+  std::string executor;
+  std::string host;
+  std::optional<std::int64_t> pid;
+  std::string external_id;
+  std::filesystem::path work_dir;
+  double started_at = 0;  // epoch seconds
+  double timeout_s = 0;
+};
+
+struct Completion {
+  std::int64_t attempt_id = 0;
+  std::optional<int> exit_code;  // nullopt: unknown (a re-attached process) or signalled
+  std::optional<int> signal;
+  bool timed_out = false;
+  std::string message;
+};
+
+enum class Reattach { adopted, gone };
+
+class Executor {
+ public:
+  virtual ~Executor() = default;
+  virtual std::string name() const = 0;
+  virtual LaunchInfo launch(const LaunchRequest& request) = 0;
+  // Waits up to `timeout` for attempts to finish; returns those that did (maybe none).
+  virtual std::vector<Completion> wait(std::chrono::milliseconds timeout) = 0;
+  // Takes over an attempt a dead orchestrator left running, if it still runs.
+  virtual Reattach reattach(const AttemptRecord& attempt) = 0;
+  // Stops an attempt; it is not reported by wait() afterwards.
+  virtual void cancel(std::int64_t attempt_id) = 0;
+  virtual int running() const = 0;
+  // Whether launch actually runs anything (false for dry runs).
+  virtual bool executes() const { return true; }
+};
+
+}  // namespace jamlab::orch

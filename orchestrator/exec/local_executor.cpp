@@ -1,0 +1,150 @@
+#include "exec/local_executor.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "util/clock.hpp"
+
+namespace jamlab::orch {
+
+bool process_alive(std::int64_t pid, const std::string& needle) {
+  if (pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno != EPERM)) return false;
+  std::ifstream stat(fmt::format("/proc/{}/stat", pid));
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  auto close = line.rfind(')');
+  if (close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z')
+    return false;  // finished, waiting to be reaped by whoever inherited it
+  if (needle.empty()) return true;
+  std::ifstream cmd(fmt::format("/proc/{}/cmdline", pid), std::ios::binary);
+  std::stringstream ss;
+  ss << cmd.rdbuf();
+  return ss.str().find(needle) != std::string::npos;
+}
+
+LocalExecutor::LocalExecutor(std::filesystem::path worker) : worker_(std::move(worker)) {}
+
+LaunchInfo LocalExecutor::launch(const LaunchRequest& r) {
+  std::filesystem::create_directories(r.work_dir);
+  std::string out = (r.work_dir / "worker.out").string();
+  std::string err = (r.work_dir / "worker.err").string();
+  std::vector<std::string> args = {worker_.string(), "run", r.job_file.string(), "--out",
+                                   r.work_dir.string()};
+  // The contract's --threads is optional and the worker is single-threaded today (it refuses
+  // the option), so it is passed only when more than one thread is asked for.
+  if (r.threads > 1) {
+    args.push_back("--threads");
+    args.push_back(std::to_string(r.threads));
+  }
+  pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (o >= 0) ::dup2(o, 1);
+    if (e >= 0) ::dup2(e, 2);
+    int devnull = ::open("/dev/null", O_RDONLY);
+    if (devnull >= 0) ::dup2(devnull, 0);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    std::string msg = fmt::format("cannot execute {}: {}\n", args[0], std::strerror(errno));
+    (void)!::write(2, msg.data(), msg.size());
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);  // also from the parent: no race with the child's own call
+  procs_[r.attempt_id] = Proc{pid, now_seconds(), r.timeout_s, false, r.work_dir};
+  return LaunchInfo{host_name(), pid, ""};
+}
+
+std::vector<Completion> LocalExecutor::poll_once() {
+  std::vector<Completion> done;
+  double now = now_seconds();
+  for (auto it = procs_.begin(); it != procs_.end();) {
+    auto& [id, p] = *it;
+    Completion c;
+    c.attempt_id = id;
+    bool finished = false;
+    if (p.timeout_s > 0 && now - p.started > p.timeout_s) {
+      ::kill(-static_cast<pid_t>(p.pid), SIGKILL);
+      if (!p.adopted) ::waitpid(static_cast<pid_t>(p.pid), nullptr, 0);
+      c.timed_out = true;
+      c.message =
+          fmt::format("killed after {:.0f} s (timeout {:.0f} s)", now - p.started, p.timeout_s);
+      finished = true;
+    } else if (p.adopted) {
+      finished = !process_alive(p.pid, p.work_dir.string());
+      if (finished) c.message = "re-attached process ended; exit status unknown";
+    } else {
+      int status = 0;
+      pid_t rc = ::waitpid(static_cast<pid_t>(p.pid), &status, WNOHANG);
+      if (rc == static_cast<pid_t>(p.pid)) {
+        finished = true;
+        if (WIFEXITED(status)) c.exit_code = WEXITSTATUS(status);
+        if (WIFSIGNALED(status)) {
+          c.signal = WTERMSIG(status);
+          c.message = fmt::format("killed by signal {} ({})", *c.signal, strsignal(*c.signal));
+        }
+      } else if (rc < 0 && errno == ECHILD) {
+        finished = true;
+        c.message = "process vanished";
+      }
+    }
+    if (finished) {
+      done.push_back(c);
+      it = procs_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  return done;
+}
+
+std::vector<Completion> LocalExecutor::wait(std::chrono::milliseconds timeout) {
+  auto until = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    auto done = poll_once();
+    if (!done.empty() || procs_.empty() || std::chrono::steady_clock::now() >= until) return done;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+Reattach LocalExecutor::reattach(const AttemptRecord& a) {
+  if (a.host != host_name() || !a.pid) return Reattach::gone;
+  if (!process_alive(*a.pid, a.work_dir.string())) return Reattach::gone;
+  procs_[a.attempt_id] = Proc{*a.pid, a.started_at, a.timeout_s, true, a.work_dir};
+  return Reattach::adopted;
+}
+
+void LocalExecutor::cancel(std::int64_t attempt_id) {
+  auto it = procs_.find(attempt_id);
+  if (it == procs_.end()) return;
+  auto& p = it->second;
+  ::kill(-static_cast<pid_t>(p.pid), SIGTERM);
+  for (int i = 0; i < 100; ++i) {
+    bool gone = p.adopted ? !process_alive(p.pid, p.work_dir.string())
+                          : ::waitpid(static_cast<pid_t>(p.pid), nullptr, WNOHANG) != 0;
+    if (gone) {
+      procs_.erase(it);
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ::kill(-static_cast<pid_t>(p.pid), SIGKILL);
+  if (!p.adopted) ::waitpid(static_cast<pid_t>(p.pid), nullptr, 0);
+  procs_.erase(it);
+}
+
+}  // namespace jamlab::orch

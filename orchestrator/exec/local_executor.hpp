@@ -1,0 +1,39 @@
+#pragma once
+#include <map>
+
+#include "exec/executor.hpp"
+
+namespace jamlab::orch {
+
+// Runs `jamlab-worker run job.json --out DIR --threads T` as child processes on this host.
+// Each worker gets its own process group, so a Ctrl-C at the terminal reaches only the
+// orchestrator, which then decides what happens to the workers.
+class LocalExecutor : public Executor {
+ public:
+  explicit LocalExecutor(std::filesystem::path worker);
+  ~LocalExecutor() override = default;
+  std::string name() const override { return "local"; }
+  LaunchInfo launch(const LaunchRequest& request) override;
+  std::vector<Completion> wait(std::chrono::milliseconds timeout) override;
+  Reattach reattach(const AttemptRecord& attempt) override;
+  void cancel(std::int64_t attempt_id) override;
+  int running() const override { return static_cast<int>(procs_.size()); }
+
+ private:
+  struct Proc {
+    std::int64_t pid = 0;
+    double started = 0;
+    double timeout_s = 0;
+    bool adopted = false;  // not our child: no exit status, poll /proc instead
+    std::filesystem::path work_dir;
+  };
+  std::vector<Completion> poll_once();
+  std::filesystem::path worker_;
+  std::map<std::int64_t, Proc> procs_;
+};
+
+// True while pid is a live (not zombie) process whose command line mentions `needle`:
+// a recorded pid may have been reused by an unrelated process since.
+bool process_alive(std::int64_t pid, const std::string& needle);
+
+}  // namespace jamlab::orch

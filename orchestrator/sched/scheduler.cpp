@@ -1,0 +1,317 @@
+#include "sched/scheduler.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cmath>
+
+#include "exec/attempt_verdict.hpp"
+#include "exec/local_executor.hpp"
+#include "sched/build_info.hpp"
+#include "store/result_file.hpp"
+#include "util/atomic_file.hpp"
+#include "util/clock.hpp"
+#include "util/json_path.hpp"
+
+namespace jamlab::orch {
+
+Scheduler::Scheduler(Db& db, const Study& study, Executor& executor, SchedulerOptions options)
+    : db_(db), store_(db), study_(study), executor_(executor), opt_(std::move(options)) {
+  if (opt_.host.empty()) opt_.host = host_name();
+  if (opt_.pid == 0) opt_.pid = ::getpid();
+  if (opt_.slots < 1) opt_.slots = 1;
+  ctx_.study = &study_;
+}
+
+void Scheduler::register_study() {
+  ctx_.study_id = store_.register_study(study_, opt_.allow_new_version);
+  for (const auto& s : study_.stages)
+    ctx_.stage_ids[s.name] = store_.ensure_stage(ctx_.study_id, s);
+  controllers_ = make_controllers(ctx_);
+}
+
+bool Scheduler::session_alive(const SessionRow& s) {
+  if (s.host == opt_.host) return process_alive(s.pid, "jamlab");
+  return now_seconds() - parse_iso(s.heartbeat_at) < opt_.stale_after_s;
+}
+
+void Scheduler::open_session() {
+  Transaction tx(db_);
+  for (const auto& s : store_.open_sessions()) {
+    if (session_alive(s))
+      throw DatabaseBusy(fmt::format(
+          "another jamlab (pid {} on {}, last heartbeat {}) is running this database; stop it "
+          "first, or wait {} s after it died on another host",
+          s.pid, s.host, s.heartbeat_at, opt_.stale_after_s));
+    store_.end_session(s.id, "died");
+  }
+  std::int64_t build = store_.register_build("orchestrator", kOrchVersion, kOrchCommit,
+                                             kOrchCompiler, kOrchBuildType, kOrchFlags);
+  store_.begin_session(build, opt_.host, opt_.pid, opt_.command, executor_.name(), opt_.slots);
+  register_study();
+  tx.commit();
+}
+
+void Scheduler::finish_attempt(std::int64_t attempt_id, std::int64_t job_id, const Completion& c,
+                               const std::filesystem::path& work_dir) {
+  auto result = read_result_file(work_dir / "result.json");
+  Verdict v = judge_attempt(c, result);
+  store_.end_attempt(attempt_id, v.attempt_state, v.reason, v.message, c.exit_code, c.signal);
+  if (v.ingest) {
+    const auto& r = std::get<ResultFile>(result);
+    store_.ingest_result(job_id, attempt_id, r.json, r.text);
+  }
+  if (v.job_done) {
+    store_.job_done(job_id);
+  } else if (v.attempt_state == "yielded") {
+    store_.job_requeue(job_id, false, "yielded");
+  } else if (v.permanent || store_.job_failures(job_id) + 1 >= study_.execution.max_attempts) {
+    store_.job_failed(job_id, v.reason, v.message);
+  } else {
+    store_.job_requeue(job_id, true, v.reason);
+  }
+
+  Statement q(db_, "SELECT hash, spec, attempts, state FROM jobs WHERE id=?");
+  q.bind(1, job_id);
+  q.step();
+  auto spec = nlohmann::json::parse(q.text(1));
+  std::string what;
+  if (auto r = store_.result(job_id); r && v.job_done)
+    what = fmt::format("{} {} phi={:.6f} P={:.4g} Z={:.3f}", r->status,
+                       r->classification.value_or("-"), r->phi.value_or(NAN),
+                       r->pressure.value_or(NAN), r->z.value_or(NAN));
+  else
+    what = fmt::format("{} ({})", v.reason, v.message);
+  auto target = get_dotted(spec, "protocol.phi");
+  double took = started_.count(attempt_id) ? now_seconds() - started_[attempt_id] : NAN;
+  started_.erase(attempt_id);
+  auto level = v.job_done ? spdlog::level::info : spdlog::level::warn;
+  if (opt_.progress) opt_.progress->clear();
+  spdlog::log(level, "job {} attempt {} (phi target {}): {} -> {}{}", q.text(0).substr(0, 12),
+              q.int64(2), target ? target->dump() : "-", what, q.text(3),
+              std::isfinite(took) ? fmt::format(" [{:.1f} s]", took) : "");
+}
+
+void Scheduler::recover() {
+  Transaction tx(db_);
+  for (const auto& a : store_.running_attempts()) {
+    AttemptRecord rec = a.record;
+    rec.timeout_s = study_.execution.timeout_s;
+    auto result = read_result_file(rec.work_dir / "result.json");
+    if (std::holds_alternative<ResultFile>(result)) {
+      // It finished while nobody watched: its result is as good as any.
+      store_.event("attempt.recovered", {{"how", "result file present"}},
+                   {.job = a.job_id, .attempt = rec.attempt_id});
+      Completion c;
+      c.attempt_id = rec.attempt_id;
+      c.message = "finished while no orchestrator ran";
+      finish_attempt(rec.attempt_id, a.job_id, c, rec.work_dir);
+    } else if (executor_.executes() && executor_.reattach(rec) == Reattach::adopted) {
+      Statement(db_, "UPDATE attempts SET session_id=? WHERE id=?")
+          .bind(1, store_.session())
+          .bind(2, rec.attempt_id)
+          .run();
+      store_.event("attempt.reattached", {{"pid", rec.pid.value_or(0)}},
+                   {.job = a.job_id, .attempt = rec.attempt_id});
+      started_[rec.attempt_id] = rec.started_at;
+      spdlog::info("re-attached to running attempt {} of job {}", rec.number,
+                   rec.job_hash.substr(0, 12));
+    } else {
+      store_.end_attempt(rec.attempt_id, "lost", "orchestrator_died",
+                         "the orchestrator that ran it died and the process is gone", std::nullopt,
+                         std::nullopt);
+      store_.job_requeue(a.job_id, false, "attempt lost");
+      spdlog::info("attempt {} of job {} was lost with its orchestrator; re-queued", rec.number,
+                   rec.job_hash.substr(0, 12));
+    }
+  }
+  store_.requeue_orphan_jobs();
+  tx.commit();
+}
+
+void Scheduler::reconcile_all() {
+  for (auto& c : controllers_) c->reconcile(store_);
+}
+
+bool Scheduler::launch_next() {
+  std::optional<PendingJob> job;
+  std::int64_t attempt_id = 0;
+  std::filesystem::path dir;
+  {
+    Transaction tx(db_);
+    job = store_.next_pending(ctx_.study_id);
+    if (!job) return false;
+    dir = opt_.runs_dir / job->hash.substr(0, 16) / fmt::format("attempt-{}", job->attempts + 1);
+    attempt_id = store_.start_attempt(*job, executor_.name(), dir.string());
+    tx.commit();
+  }
+  // The attempt is recorded before anything starts: a crash from here on leaves a 'running'
+  // attempt that the next start finds and resolves.
+  LaunchRequest r;
+  r.attempt_id = attempt_id;
+  r.job_hash = job->hash;
+  r.attempt_number = job->attempts + 1;
+  r.work_dir = dir;
+  r.job_file = dir / "job.json";
+  r.threads = study_.execution.threads_per_worker;
+  r.timeout_s = study_.execution.timeout_s;
+  std::filesystem::create_directories(dir);
+  write_file_atomically(r.job_file, job->spec.dump(2) + "\n");
+  LaunchInfo info = executor_.launch(r);
+  started_[attempt_id] = now_seconds();
+  Transaction tx(db_);
+  store_.record_launch(attempt_id, info);
+  tx.commit();
+  return true;
+}
+
+void Scheduler::handle(const Completion& c) {
+  Transaction tx(db_);
+  Statement q(db_, "SELECT job_id, work_dir, state FROM attempts WHERE id=?");
+  q.bind(1, c.attempt_id);
+  if (!q.step() || q.text(2) != "running") return;  // already resolved
+  std::int64_t job_id = q.int64(0);
+  std::filesystem::path dir = q.text(1);
+  finish_attempt(c.attempt_id, job_id, c, dir);
+  reconcile_all();
+  tx.commit();
+}
+
+RunSummary Scheduler::summary() {
+  RunSummary s;
+  Statement q(db_,
+              "SELECT COUNT(*), SUM(j.state='done'), SUM(j.state='failed') FROM jobs j WHERE EXISTS"
+              " (SELECT 1 FROM job_uses u JOIN stages s ON s.id=u.stage_id WHERE u.job_id=j.id AND"
+              " s.study_id=?)");
+  q.bind(1, ctx_.study_id);
+  q.step();
+  s.jobs_total = static_cast<int>(q.int64(0));
+  s.jobs_done = static_cast<int>(q.opt_int64(1).value_or(0));
+  s.jobs_failed = static_cast<int>(q.opt_int64(2).value_or(0));
+  return s;
+}
+
+double Scheduler::eta_seconds() {
+  Statement q(db_,
+              "SELECT AVG((julianday(ended_at) - julianday(started_at)) * 86400.0) FROM attempts"
+              " WHERE state='succeeded'");
+  q.step();
+  auto avg = q.opt_real(0);
+  if (!avg) return NAN;
+  auto s = summary();
+  int more = 0;
+  for (auto& c : controllers_) more += c->expected_more_jobs(store_);
+  int remaining = s.jobs_total - s.jobs_done - s.jobs_failed + more;
+  return *avg * std::ceil(static_cast<double>(remaining) / opt_.slots);
+}
+
+void Scheduler::report_progress() {
+  if (!opt_.progress || !opt_.progress->enabled()) return;
+  auto s = summary();
+  int more = 0;
+  for (auto& c : controllers_) more += c->expected_more_jobs(store_);
+  opt_.progress->update(s.jobs_done + s.jobs_failed, s.jobs_total + more, executor_.running(),
+                        eta_seconds());
+}
+
+int Scheduler::plan() {
+  // Everything below is rolled back: a dry run shows the first wave and leaves no trace.
+  Transaction tx(db_);
+  ctx_.study_id = store_.register_study(study_, opt_.allow_new_version);
+  for (const auto& s : study_.stages)
+    ctx_.stage_ids[s.name] = store_.ensure_stage(ctx_.study_id, s);
+  controllers_ = make_controllers(ctx_);
+  reconcile_all();
+  int n = 0;
+  while (auto job = store_.next_pending(ctx_.study_id)) {
+    auto dir =
+        opt_.runs_dir / job->hash.substr(0, 16) / fmt::format("attempt-{}", job->attempts + 1);
+    std::int64_t id = store_.start_attempt(*job, executor_.name(), dir.string());
+    LaunchRequest r;
+    r.attempt_id = id;
+    r.job_hash = job->hash;
+    r.attempt_number = job->attempts + 1;
+    r.work_dir = dir;
+    r.job_file = dir / "job.json";
+    r.threads = study_.execution.threads_per_worker;
+    executor_.launch(r);
+    ++n;
+  }
+  return n;
+}
+
+RunSummary Scheduler::run() {
+  open_session();
+  recover();
+  {
+    Transaction tx(db_);
+    reconcile_all();
+    tx.commit();
+  }
+  RunSummary result;
+  double last_beat = now_seconds();
+  bool dirty = true;  // the progress bar needs redrawing
+  while (true) {
+    if (opt_.interrupt && opt_.interrupt->load()) {
+      if (opt_.progress) opt_.progress->clear();
+      // Attempts that ended meanwhile keep their results.
+      for (const auto& c : executor_.wait(std::chrono::milliseconds(0))) handle(c);
+      spdlog::warn("interrupted: stopping {} running worker(s); run the same command to continue",
+                   executor_.running());
+      Transaction tx(db_);
+      for (const auto& a : store_.running_attempts()) {
+        executor_.cancel(a.record.attempt_id);
+        store_.end_attempt(a.record.attempt_id, "cancelled", "cancelled", "interrupted by the user",
+                           std::nullopt, std::nullopt);
+        store_.job_requeue(a.job_id, false, "cancelled");
+      }
+      store_.end_session(*store_.session(), "interrupted");
+      tx.commit();
+      result = summary();
+      result.interrupted = true;
+      return result;
+    }
+    while (executor_.running() < opt_.slots && launch_next()) dirty = true;
+    if (dirty) report_progress();
+    dirty = false;
+    if (executor_.running() == 0) {
+      Transaction tx(db_);
+      reconcile_all();
+      bool more = store_.next_pending(ctx_.study_id).has_value();
+      if (!more) {
+        store_.end_session(*store_.session(), "finished");
+        tx.commit();
+        break;
+      }
+      tx.commit();
+      continue;
+    }
+    for (const auto& c : executor_.wait(opt_.poll)) {
+      dirty = true;
+      handle(c);
+      ++result.handled;
+      if (opt_.crash_after && result.handled >= *opt_.crash_after) {
+        auto s = summary();
+        s.handled = result.handled;
+        return s;  // as if killed: no session end, attempts left running
+      }
+    }
+    if (now_seconds() - last_beat > opt_.heartbeat_s) {
+      std::vector<std::int64_t> ids;
+      for (const auto& a : store_.running_attempts()) ids.push_back(a.record.attempt_id);
+      Transaction tx(db_);
+      store_.heartbeat(ids);
+      tx.commit();
+      last_beat = now_seconds();
+    }
+  }
+  if (opt_.progress) opt_.progress->clear();
+  int handled = result.handled;
+  result = summary();
+  result.handled = handled;
+  result.finished = true;
+  return result;
+}
+
+}  // namespace jamlab::orch

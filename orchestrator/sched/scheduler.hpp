@@ -1,0 +1,82 @@
+#pragma once
+// The event loop of `jamlab run`. Each event (an attempt ended, a restart found an attempt)
+// is handled in one transaction: the attempt's end, the job's new state, the ingested result,
+// the controllers' reactions and their events commit together or not at all. Nothing is
+// acted upon before it is persisted, so a process killed at any point restarts into the same
+// state: that is the whole recovery story.
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "control/stage_controller.hpp"
+#include "db/db.hpp"
+#include "exec/executor.hpp"
+#include "sched/progress.hpp"
+#include "store/store.hpp"
+#include "study/study.hpp"
+
+namespace jamlab::orch {
+
+struct SchedulerOptions {
+  int slots = 1;                   // workers at once (--jobs)
+  std::filesystem::path runs_dir;  // attempt directories live below
+  bool allow_new_version = false;
+  std::string command;  // recorded in sessions
+  std::string host;     // this session's identity; tests override them
+  std::int64_t pid = 0;
+  double heartbeat_s = 5;
+  double stale_after_s = 60;  // a session on another host with an older heartbeat is dead
+  std::chrono::milliseconds poll{100};
+  std::optional<int> crash_after;  // tests: stop dead after N handled attempts
+  const std::atomic<bool>* interrupt = nullptr;
+  Progress* progress = nullptr;
+};
+
+struct RunSummary {
+  bool finished = false;
+  bool interrupted = false;
+  int handled = 0;  // attempts ended in this session
+  int jobs_total = 0, jobs_done = 0, jobs_failed = 0;
+};
+
+// Another orchestrator is working on the database.
+class DatabaseBusy : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Scheduler {
+ public:
+  Scheduler(Db& db, const Study& study, Executor& executor, SchedulerOptions options);
+  RunSummary run();
+  // Dry run: what would start now; records nothing.
+  int plan();
+
+ private:
+  void open_session();
+  void register_study();
+  void recover();
+  void reconcile_all();
+  bool launch_next();
+  void handle(const Completion& c);
+  void finish_attempt(std::int64_t attempt_id, std::int64_t job_id, const Completion& c,
+                      const std::filesystem::path& work_dir);
+  bool session_alive(const SessionRow& s);
+  RunSummary summary();
+  void report_progress();
+  double eta_seconds();
+
+  Db& db_;
+  Store store_;
+  const Study& study_;
+  Executor& executor_;
+  SchedulerOptions opt_;
+  StudyContext ctx_;
+  std::vector<std::unique_ptr<StageController>> controllers_;
+  std::map<std::int64_t, double> started_;  // attempt id -> start (for the log line)
+};
+
+}  // namespace jamlab::orch

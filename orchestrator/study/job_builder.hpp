@@ -1,0 +1,26 @@
+#pragma once
+// Turns a study's base job and one combination of overrides into concrete job specs.
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "study/study.hpp"
+
+namespace jamlab::orch {
+
+struct HistorySpec {
+  nlohmann::json spec;  // full job without protocol.phi, scene.seed filled in
+  std::string hash;     // canonical hash of spec
+  std::string label;    // "friction=0.3 rate=200"
+  nlohmann::json overrides = nlohmann::json::object();  // the non-phi overrides
+  std::optional<double> phi;  // protocol.phi from base or overrides, if any
+};
+
+// The seed comes from the study seed and the hash of the history (the job without phi and
+// seed): every phi of one history starts from the same initial configuration, and a resumed
+// study draws the same seeds. An explicit scene.seed (base or overrides) wins.
+HistorySpec make_history(const Study& study, const nlohmann::json& overrides, int replica = 0);
+
+nlohmann::json job_at_phi(const nlohmann::json& history_spec, double phi);
+
+}  // namespace jamlab::orch

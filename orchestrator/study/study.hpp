@@ -1,0 +1,76 @@
+#pragma once
+// A study as validated from studies/*.json: what to run, not how far it got (that is in the
+// database).
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace jamlab::orch {
+
+// Which results count as jammed in a bisection: the worker's classification by default, or
+// the relaxed contact pressure against a threshold [Pa].
+struct JammedCriterion {
+  std::optional<double> pressure_above;
+  bool is_jammed(const std::optional<std::string>& classification,
+                 const std::optional<double>& pressure) const {
+    if (pressure_above) return pressure && *pressure > *pressure_above;
+    return classification && *classification == "jammed";
+  }
+};
+
+struct GridStage {
+  int replicas = 1;
+};
+
+struct BisectionStage {
+  double lo = 0, hi = 0, tolerance = 0;
+  int max_probes = 20;
+  int probes_per_round = 1;
+  bool verify_bracket = true;  // probe lo and hi first instead of trusting them
+  JammedCriterion jammed;
+};
+
+struct ScalingStage {
+  std::string bisection;     // the stage whose phi_c each history starts from
+  std::vector<double> dphi;  // phi = phi_c + dphi
+  int min_points = 4;
+};
+
+struct Stage {
+  std::string name;
+  std::string kind;  // grid | bisection | scaling
+  int index = 0;
+  // Each entry is one combination of job-field overrides {"protocol.rate": 0.01, ...}:
+  // the product of `cases` and `axes`.
+  std::vector<nlohmann::json> combinations;
+  GridStage grid;
+  BisectionStage bisection;
+  ScalingStage scaling;
+  nlohmann::json spec;  // the stage's JSON as written
+};
+
+struct Execution {
+  int threads_per_worker = 1;
+  int max_attempts = 3;      // attempts that crash, time out or write a corrupt result
+  double timeout_s = 86400;  // per attempt
+};
+
+struct Study {
+  std::string name;
+  std::int64_t seed = 0;
+  nlohmann::json base;  // {"scene": ..., "protocol": ..., "measure": ...}
+  Execution execution;
+  std::vector<Stage> stages;
+  nlohmann::json spec;       // the whole study as written
+  std::string content_hash;  // canonical hash of spec
+
+  const Stage* stage(const std::string& name) const {
+    for (const auto& s : stages)
+      if (s.name == name) return &s;
+    return nullptr;
+  }
+};
+
+}  // namespace jamlab::orch

@@ -1,0 +1,359 @@
+#include "study/study_parser.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+
+#include "util/canonical_json.hpp"
+#include "util/json_path.hpp"
+
+namespace jamlab::orch {
+namespace {
+
+using nlohmann::json;
+
+// Collects problems instead of throwing at the first, so the user sees them all.
+class Checker {
+ public:
+  void fail(const std::string& path, const json& value, const std::string& problem) {
+    problems.push_back(fmt::format("{}: {}: {}", path, show_value(value), problem));
+  }
+  void fail(const std::string& path, const std::string& problem) {
+    problems.push_back(fmt::format("{}: {}", path, problem));
+  }
+
+  void keys(const json& obj, const std::string& path, const std::set<std::string>& known) {
+    for (auto it = obj.begin(); it != obj.end(); ++it)
+      if (!known.count(it.key())) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        fail(join(path, it.key()), it.value(), "unknown key (known here: " + list + ")");
+      }
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  bool object(const json& v, const std::string& path) {
+    if (v.is_object()) return true;
+    fail(path, v, "expected an object");
+    return false;
+  }
+
+  std::optional<double> number(const json& obj, const std::string& path, const std::string& key,
+                               bool required) {
+    if (!obj.contains(key)) {
+      if (required) fail(join(path, key), "missing (a number is required)");
+      return std::nullopt;
+    }
+    const json& v = obj[key];
+    if (!v.is_number() || !std::isfinite(v.get<double>())) {
+      fail(join(path, key), v, "expected a number");
+      return std::nullopt;
+    }
+    return v.get<double>();
+  }
+
+  std::optional<std::int64_t> integer(const json& obj, const std::string& path,
+                                      const std::string& key, bool required, std::int64_t min) {
+    if (!obj.contains(key)) {
+      if (required) fail(join(path, key), "missing (an integer is required)");
+      return std::nullopt;
+    }
+    const json& v = obj[key];
+    json c = canonicalize(v);
+    if (!c.is_number_integer()) {
+      fail(join(path, key), v, "expected an integer");
+      return std::nullopt;
+    }
+    if (c.get<std::int64_t>() < min) {
+      fail(join(path, key), v, fmt::format("must be at least {}", min));
+      return std::nullopt;
+    }
+    return c.get<std::int64_t>();
+  }
+
+  std::optional<std::string> string(const json& obj, const std::string& path,
+                                    const std::string& key, bool required) {
+    if (!obj.contains(key)) {
+      if (required) fail(join(path, key), "missing (a string is required)");
+      return std::nullopt;
+    }
+    const json& v = obj[key];
+    if (!v.is_string() || v.get<std::string>().empty()) {
+      fail(join(path, key), v, "expected a non-empty string");
+      return std::nullopt;
+    }
+    return v.get<std::string>();
+  }
+
+  bool job_path(const std::string& field, const std::string& path) {
+    static const std::set<std::string> roots = {"scene", "protocol", "measure"};
+    auto dot = field.find('.');
+    std::string root = field.substr(0, dot);
+    bool ok = dot != std::string::npos && roots.count(root) && field.back() != '.' &&
+              field.find("..") == std::string::npos;
+    if (!ok)
+      fail(path, json(field),
+           "not a job field; expected a dotted path under scene., protocol. or measure.");
+    return ok;
+  }
+
+  std::vector<std::string> problems;
+};
+
+// cases x axes, in the order written (axes in key order, last axis fastest).
+std::vector<json> combinations(Checker& c, const json& stage, const std::string& path, bool& any) {
+  std::vector<json> combos = {json::object()};
+  any = false;
+  if (stage.contains("cases")) {
+    const json& cases = stage["cases"];
+    std::string cp = path + ".cases";
+    if (!cases.is_array()) {
+      c.fail(cp, cases, "expected an array of objects");
+    } else if (cases.empty()) {
+      c.fail(cp, cases, "empty: a stage with no cases runs nothing");
+    } else {
+      any = true;
+      combos.clear();
+      for (std::size_t i = 0; i < cases.size(); ++i) {
+        std::string ip = fmt::format("{}[{}]", cp, i);
+        if (!c.object(cases[i], ip)) continue;
+        for (auto it = cases[i].begin(); it != cases[i].end(); ++it)
+          c.job_path(it.key(), ip + "." + it.key());
+        combos.push_back(cases[i]);
+      }
+    }
+  }
+  if (stage.contains("axes")) {
+    const json& axes = stage["axes"];
+    std::string ap = path + ".axes";
+    if (!axes.is_object()) {
+      c.fail(ap, axes, "expected an object {\"job.field\": [values...]}");
+    } else if (axes.empty()) {
+      c.fail(ap, axes, "empty: give at least one axis");
+    } else {
+      any = true;
+      for (auto it = axes.begin(); it != axes.end(); ++it) {
+        std::string p = ap + "." + it.key();
+        c.job_path(it.key(), p);
+        if (!it.value().is_array()) {
+          c.fail(p, it.value(), "expected an array of values");
+          continue;
+        }
+        if (it.value().empty()) {
+          c.fail(p, it.value(), "empty axis: the grid would have no points");
+          continue;
+        }
+        std::vector<json> next;
+        for (const auto& base : combos)
+          for (const auto& v : it.value()) {
+            json o = base;
+            o[it.key()] = v;
+            next.push_back(o);
+          }
+        combos = std::move(next);
+      }
+    }
+  }
+  return combos;
+}
+
+std::vector<double> log_spaced(double min, double max, int count) {
+  std::vector<double> v;
+  if (count == 1) return {min};
+  for (int i = 0; i < count; ++i)
+    v.push_back(std::exp(std::log(min) + (std::log(max) - std::log(min)) * i / (count - 1)));
+  return v;
+}
+
+}  // namespace
+
+Study parse_study(const json& j) {
+  Checker c;
+  Study s;
+  if (!j.is_object()) throw StudyError({"(root): expected a JSON object"});
+  c.keys(j, "", {"name", "description", "seed", "base", "execution", "stages"});
+  if (auto v = c.string(j, "", "name", true)) s.name = *v;
+  if (auto v = c.integer(j, "", "seed", false, 0)) s.seed = *v;
+
+  if (!j.contains("base")) {
+    c.fail("base",
+           "missing (the job every stage starts from: {\"scene\": ..., \"protocol\": ...})");
+  } else if (c.object(j["base"], "base")) {
+    c.keys(j["base"], "base", {"scene", "protocol", "measure"});
+    for (const char* k : {"scene", "protocol"})
+      if (!j["base"].contains(k))
+        c.fail(std::string("base.") + k, "missing (an object is required)");
+    for (auto it = j["base"].begin(); it != j["base"].end(); ++it)
+      c.object(it.value(), "base." + it.key());
+    if (auto phi = get_dotted(j["base"], "protocol.phi"); phi && !phi->is_number())
+      c.fail("base.protocol.phi", *phi, "expected a number");
+    s.base = j["base"];
+  }
+
+  if (j.contains("execution") && c.object(j["execution"], "execution")) {
+    const json& e = j["execution"];
+    c.keys(e, "execution", {"threads_per_worker", "max_attempts", "timeout_s"});
+    if (auto v = c.integer(e, "execution", "threads_per_worker", false, 1))
+      s.execution.threads_per_worker = static_cast<int>(*v);
+    if (auto v = c.integer(e, "execution", "max_attempts", false, 1))
+      s.execution.max_attempts = static_cast<int>(*v);
+    if (auto v = c.number(e, "execution", "timeout_s", false)) {
+      if (*v <= 0)
+        c.fail("execution.timeout_s", e["timeout_s"], "must be > 0");
+      else
+        s.execution.timeout_s = *v;
+    }
+  }
+
+  std::set<std::string> names;
+  if (!j.contains("stages")) {
+    c.fail("stages", "missing (an array of grid, bisection and scaling stages)");
+  } else if (!j["stages"].is_array()) {
+    c.fail("stages", j["stages"], "expected an array");
+  } else if (j["stages"].empty()) {
+    c.fail("stages", j["stages"], "empty: the study would run nothing");
+  } else {
+    for (std::size_t i = 0; i < j["stages"].size(); ++i) {
+      const json& st = j["stages"][i];
+      std::string p = fmt::format("stages[{}]", i);
+      if (!c.object(st, p)) continue;
+      Stage stage;
+      stage.index = static_cast<int>(i);
+      stage.spec = st;
+      if (auto v = c.string(st, p, "name", true)) {
+        stage.name = *v;
+        if (!names.insert(*v).second) c.fail(p + ".name", st["name"], "duplicate stage name");
+      }
+      auto kind = c.string(st, p, "kind", true);
+      if (!kind) continue;
+      stage.kind = *kind;
+      bool any = false;
+      if (stage.kind == "grid") {
+        c.keys(st, p, {"name", "kind", "axes", "cases", "replicas"});
+        stage.combinations = combinations(c, st, p, any);
+        if (!any && !st.contains("axes") && !st.contains("cases"))
+          c.fail(p, "a grid needs axes or cases (an empty grid runs nothing)");
+        if (auto v = c.integer(st, p, "replicas", false, 1))
+          stage.grid.replicas = static_cast<int>(*v);
+      } else if (stage.kind == "bisection") {
+        c.keys(st, p,
+               {"name", "kind", "axes", "cases", "lo", "hi", "tolerance", "max_probes",
+                "probes_per_round", "verify_bracket", "jammed"});
+        stage.combinations = combinations(c, st, p, any);
+        for (const auto& combo : stage.combinations)
+          if (combo.contains("protocol.phi")) {
+            c.fail(p, "protocol.phi is what a bisection searches; it cannot be an axis or case");
+            break;
+          }
+        auto& b = stage.bisection;
+        auto lo = c.number(st, p, "lo", true), hi = c.number(st, p, "hi", true);
+        if (lo && hi) {
+          b.lo = *lo, b.hi = *hi;
+          if (*lo >= *hi)
+            c.fail(p + ".lo", st["lo"], fmt::format("must be less than hi ({})", *hi));
+          if (*lo <= 0 || *hi >= 1)
+            c.fail(p, fmt::format("bracket [{}, {}] must lie inside (0, 1)", *lo, *hi));
+        }
+        if (auto t = c.number(st, p, "tolerance", true)) {
+          if (*t <= 0)
+            c.fail(p + ".tolerance", st["tolerance"], "must be > 0");
+          else
+            b.tolerance = *t;
+        }
+        if (auto v = c.integer(st, p, "max_probes", false, 1)) b.max_probes = static_cast<int>(*v);
+        if (auto v = c.integer(st, p, "probes_per_round", false, 1))
+          b.probes_per_round = static_cast<int>(*v);
+        if (st.contains("verify_bracket")) {
+          if (!st["verify_bracket"].is_boolean())
+            c.fail(p + ".verify_bracket", st["verify_bracket"], "expected true or false");
+          else
+            b.verify_bracket = st["verify_bracket"].get<bool>();
+        }
+        if (b.verify_bracket && b.max_probes < 2)
+          c.fail(p + ".max_probes", st.value("max_probes", json()),
+                 "must be at least 2 when verify_bracket probes lo and hi");
+        if (st.contains("jammed") && c.object(st["jammed"], p + ".jammed")) {
+          c.keys(st["jammed"], p + ".jammed", {"pressure_above"});
+          if (auto v = c.number(st["jammed"], p + ".jammed", "pressure_above", false)) {
+            if (*v < 0)
+              c.fail(p + ".jammed.pressure_above", st["jammed"]["pressure_above"], "must be >= 0");
+            b.jammed.pressure_above = *v;
+          }
+        }
+      } else if (stage.kind == "scaling") {
+        c.keys(st, p, {"name", "kind", "bisection", "dphi", "min_points"});
+        auto& sc = stage.scaling;
+        if (auto v = c.string(st, p, "bisection", true)) sc.bisection = *v;
+        if (auto v = c.integer(st, p, "min_points", false, 3)) sc.min_points = static_cast<int>(*v);
+        if (!st.contains("dphi")) {
+          c.fail(p + ".dphi", "missing ({\"min\", \"max\", \"count\"} or a list of numbers)");
+        } else if (st["dphi"].is_array()) {
+          if (st["dphi"].empty()) c.fail(p + ".dphi", st["dphi"], "empty: no packings to fit");
+          for (std::size_t k = 0; k < st["dphi"].size(); ++k) {
+            const json& v = st["dphi"][k];
+            if (!v.is_number() || v.get<double>() <= 0)
+              c.fail(fmt::format("{}.dphi[{}]", p, k), v, "expected a number > 0");
+            else
+              sc.dphi.push_back(v.get<double>());
+          }
+        } else if (c.object(st["dphi"], p + ".dphi")) {
+          const json& d = st["dphi"];
+          std::string dp = p + ".dphi";
+          c.keys(d, dp, {"min", "max", "count"});
+          auto mn = c.number(d, dp, "min", true), mx = c.number(d, dp, "max", true);
+          auto n = c.integer(d, dp, "count", true, 1);
+          if (mn && *mn <= 0) c.fail(dp + ".min", d["min"], "must be > 0 (log-spaced)");
+          if (mn && mx && *mn >= *mx)
+            c.fail(dp + ".min", d["min"], fmt::format("must be less than max ({})", *mx));
+          if (mn && mx && n && *mn > 0 && *mn < *mx)
+            sc.dphi = log_spaced(*mn, *mx, static_cast<int>(*n));
+        }
+        if (!sc.dphi.empty() && static_cast<int>(sc.dphi.size()) < sc.min_points)
+          c.fail(p + ".dphi", st["dphi"],
+                 fmt::format("gives {} points, fewer than min_points ({})", sc.dphi.size(),
+                             sc.min_points));
+      } else {
+        c.fail(p + ".kind", st["kind"], "unknown stage kind (grid, bisection or scaling)");
+        continue;
+      }
+      s.stages.push_back(std::move(stage));
+    }
+  }
+  // References between stages, now that all names are known.
+  for (std::size_t i = 0; i < s.stages.size(); ++i) {
+    const auto& st = s.stages[i];
+    if (st.kind != "scaling" || st.scaling.bisection.empty()) continue;
+    const Stage* b = s.stage(st.scaling.bisection);
+    std::string p = fmt::format("stages[{}].bisection", st.index);
+    if (!b)
+      c.fail(p, json(st.scaling.bisection), "no stage of that name");
+    else if (b->kind != "bisection")
+      c.fail(p, json(st.scaling.bisection), "is a " + b->kind + " stage, not a bisection");
+  }
+  if (!c.problems.empty()) throw StudyError(c.problems);
+  s.spec = j;
+  // The description is prose: editing it does not make a different study.
+  json content = j;
+  content.erase("description");
+  s.content_hash = canonical_hash(content);
+  return s;
+}
+
+Study load_study(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw StudyError({fmt::format("{}: cannot open the study file", file.string())});
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw StudyError({fmt::format("{}: not valid JSON: {}", file.string(), e.what())});
+  }
+  return parse_study(j);
+}
+
+}  // namespace jamlab::orch

@@ -1,0 +1,206 @@
+// The real binaries: `jamlab` driving `jamlab-worker` on a tiny study, killed with SIGKILL in
+// the middle and restarted, must end where an uninterrupted run ends. The CLI tests that need
+// no worker run always.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "db/db.hpp"
+#include "test_support.hpp"
+
+extern char** environ;
+
+namespace jamlab::orch {
+namespace {
+
+using test::TempDir;
+namespace fs = std::filesystem;
+
+using test::bin_dir;
+
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+int run(const std::vector<std::string>& args, const fs::path& log) {
+  pid_t pid = spawn(args, log);
+  return pid < 0 ? -1 : wait_exit(pid);
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string jamlab() {
+  return (bin_dir() / "jamlab").string();
+}
+
+TEST(Cli, ValidateAndBadStudy) {
+  TempDir dir;
+  fs::path src = test::source_dir();
+  EXPECT_EQ(run({jamlab(), "validate", (src / "studies/quickstart.json").string()}, dir / "log"), 0)
+      << slurp(dir / "log");
+  std::ofstream(dir / "bad.json") << R"({"name": "b", "base": {"scene": {}, "protocol": {}},
+    "stages": [{"name": "x", "kind": "bisection", "lo": 0.7, "hi": 0.6, "tolerance": 0}]})";
+  EXPECT_EQ(run({jamlab(), "run", (dir / "bad.json").string(), "--db", (dir / "b.db").string()},
+                dir / "log2"),
+            2);
+  std::string log = slurp(dir / "log2");
+  EXPECT_NE(log.find("stages[0].lo: 0.7"), std::string::npos) << log;
+  EXPECT_NE(log.find("stages[0].tolerance: 0"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(dir / "b.db"));  // nothing runs, nothing is created
+}
+
+TEST(Cli, DryRunAndEmptyDatabaseCommands) {
+  TempDir dir;
+  fs::path src = test::source_dir();
+  std::string db = (dir / "q.db").string();
+  EXPECT_EQ(run({jamlab(), "run", (src / "studies/quickstart.json").string(), "--db", db,
+                 "--executor", "dry-run"},
+                dir / "log"),
+            0)
+      << slurp(dir / "log");
+  EXPECT_NE(slurp(dir / "log").find("jamlab-worker run"), std::string::npos);
+  EXPECT_EQ(run({jamlab(), "status", "--db", db}, dir / "s"), 0) << slurp(dir / "s");
+  EXPECT_EQ(run({jamlab(), "report", "--db", db}, dir / "r"), 0) << slurp(dir / "r");
+  EXPECT_EQ(run({jamlab(), "export", "--db", db, "--table", "v_results", "--csv"}, dir / "e"), 0);
+  EXPECT_EQ(slurp(dir / "e").rfind("job_id,hash,", 0), 0u) << slurp(dir / "e");
+  EXPECT_NE(
+      run({jamlab(), "export", "--db", db, "--table", "x; DROP TABLE jobs", "--csv"}, dir / "e2"),
+      0);
+  EXPECT_NE(run({jamlab(), "status", "--db", (dir / "missing.db").string()}, dir / "m"), 0);
+}
+
+// One emulsion history: a coarse bisection, four scaling packings and a small grid (so that
+// there is always something left to interrupt, whatever the bisection finds).
+const char* kStudy = R"({
+  "name": "e2e", "seed": 11,
+  "base": {"scene": {"n": 128, "force_law": "emulsion_linear", "material": "silicone_droplets",
+                     "friction": 0},
+           "protocol": {"rate": 0.015}},
+  "execution": {"threads_per_worker": 1, "max_attempts": 2, "timeout_s": 600},
+  "stages": [
+    {"name": "phi_c", "kind": "bisection", "lo": 0.58, "hi": 0.68, "tolerance": 0.03,
+     "max_probes": 5},
+    {"name": "scaling", "kind": "scaling", "bisection": "phi_c",
+     "dphi": [0.005, 0.01, 0.02, 0.04], "min_points": 4},
+    {"name": "grid", "kind": "grid", "axes": {"protocol.phi": [0.60, 0.62, 0.64, 0.66]}}
+  ]})";
+
+// 0: all done; 4: finished with failed jobs (the physics decides, not the orchestrator).
+bool finished(int rc) {
+  return rc == 0 || rc == 4;
+}
+
+std::string fingerprint(const fs::path& file) {
+  Db db(file);
+  std::string out;
+  auto dump = [&](const std::string& sql) {
+    Statement q(db, sql);
+    while (q.step()) {
+      for (int i = 0; i < q.columns(); ++i) out += q.text(i) + "|";
+      out += "\n";
+    }
+  };
+  dump(
+      "SELECT j.hash, j.state, r.status, r.classification, r.phi, r.pressure, r.z, r.steps"
+      " FROM jobs j LEFT JOIN results r ON r.job_id=j.id ORDER BY j.hash");
+  dump(
+      "SELECT h.hash, b.status, b.lo, b.hi, b.phi_c, b.probes, b.anomalies FROM bisections b"
+      " JOIN histories h ON h.id=b.history_id ORDER BY h.hash");
+  dump(
+      "SELECT h.hash, f.mode, f.status, f.phi_c, f.alpha, f.beta, f.z_c FROM fits f"
+      " JOIN histories h ON h.id=f.history_id ORDER BY h.hash, f.mode");
+  return out;
+}
+
+TEST(EndToEnd, KilledAndResumedEqualsUninterrupted) {
+  fs::path worker = bin_dir() / "jamlab-worker";
+  if (!fs::exists(worker))
+    GTEST_SKIP() << worker << " does not exist (build target jamlab-worker); the end-to-end test "
+                 << "needs the real worker";
+  TempDir dir;
+  std::ofstream(dir / "study.json") << kStudy;
+  std::string study = (dir / "study.json").string();
+
+  auto t0 = std::chrono::steady_clock::now();
+  int rc =
+      run({jamlab(), "run", study, "--db", (dir / "a.db").string(), "--jobs", "2"}, dir / "a.log");
+  ASSERT_TRUE(finished(rc)) << "rc " << rc << "\n" << slurp(dir / "a.log");
+  double uninterrupted_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // The same study, killed with SIGKILL once the first results are in.
+  fs::path b = dir / "b.db";
+  pid_t pid = spawn({jamlab(), "run", study, "--db", b.string(), "--jobs", "2"}, dir / "b.log");
+  ASSERT_GT(pid, 0);
+  bool killed = false;
+  auto deadline = std::chrono::steady_clock::now() +
+                  std::chrono::duration<double>(std::max(60.0, 3 * uninterrupted_s));
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (!fs::exists(b)) continue;
+    // Reading while it runs: WAL keeps both sides working.
+    Db reader(b);
+    Statement has(reader, "SELECT 1 FROM sqlite_master WHERE name='results'");
+    if (!has.step()) continue;
+    Statement n(reader, "SELECT COUNT(*) FROM results");
+    n.step();
+    if (n.int64(0) >= 2) {
+      ::kill(pid, SIGKILL);
+      killed = true;
+      break;
+    }
+  }
+  int first = wait_exit(pid);
+  ASSERT_TRUE(killed) << "the run ended (rc " << first << ") before it could be killed:\n"
+                      << slurp(dir / "b.log");
+  EXPECT_EQ(first, 128 + SIGKILL);
+  int rc2 = run({jamlab(), "run", study, "--db", b.string(), "--jobs", "2"}, dir / "b.log");
+  EXPECT_EQ(rc2, rc) << slurp(dir / "b.log");
+
+  EXPECT_EQ(fingerprint(b), fingerprint(dir / "a.db"));
+  Db db(b);
+  Statement sessions(db, "SELECT COUNT(*), SUM(end_reason='died') FROM sessions");
+  sessions.step();
+  EXPECT_EQ(sessions.int64(0), 2);
+  EXPECT_EQ(sessions.int64(1), 1);
+  Statement open(db, "SELECT COUNT(*) FROM jobs WHERE state IN ('pending', 'running')");
+  open.step();
+  EXPECT_EQ(open.int64(0), 0);
+  Statement phi_c(db, "SELECT status FROM v_phi_c");
+  ASSERT_TRUE(phi_c.step());
+  EXPECT_NE(phi_c.text(0), "running");
+  EXPECT_EQ(run({jamlab(), "report", "--db", b.string()}, dir / "report"), 0);
+  EXPECT_NE(slurp(dir / "report").find("Emulsion"), std::string::npos) << slurp(dir / "report");
+}
+
+}  // namespace
+}  // namespace jamlab::orch

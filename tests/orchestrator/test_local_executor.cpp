@@ -1,0 +1,241 @@
+// The local executor with real child processes, using fake_worker.sh in place of
+// jamlab-worker, and `jamlab run` killed with SIGKILL and resumed with that worker.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "db/db.hpp"
+#include "exec/local_executor.hpp"
+#include "test_support.hpp"
+#include "util/clock.hpp"
+
+extern char** environ;
+
+namespace jamlab::orch {
+namespace {
+
+using test::TempDir;
+namespace fs = std::filesystem;
+
+fs::path fake_worker() {
+  return test::source_dir() / "tests/orchestrator/fake_worker.sh";
+}
+
+LaunchRequest request(const TempDir& dir, std::int64_t id, double phi, double timeout = 0) {
+  LaunchRequest r;
+  r.attempt_id = id;
+  r.work_dir = dir / ("a" + std::to_string(id));
+  fs::create_directories(r.work_dir);
+  r.job_file = r.work_dir / "job.json";
+  std::ofstream(r.job_file) << nlohmann::json{{"protocol", {{"phi", phi}}}}.dump(1);
+  r.timeout_s = timeout;
+  return r;
+}
+
+std::vector<Completion> wait_all(LocalExecutor& e, double seconds = 20) {
+  std::vector<Completion> all;
+  auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (e.running() > 0 && std::chrono::steady_clock::now() < until)
+    for (auto& c : e.wait(std::chrono::milliseconds(100))) all.push_back(c);
+  return all;
+}
+
+TEST(LocalExecutor, RunsWorkersAndReportsExitCodes) {
+  TempDir dir;
+  LocalExecutor e(fake_worker());
+  auto info = e.launch(request(dir, 1, 0.65));
+  e.launch(request(dir, 2, 0.66));
+  ASSERT_TRUE(info.pid);
+  EXPECT_EQ(e.running(), 2);
+  auto done = wait_all(e);
+  ASSERT_EQ(done.size(), 2u);
+  for (const auto& c : done) {
+    if (c.attempt_id == 1) {
+      EXPECT_EQ(c.exit_code, 0);
+    }
+    if (c.attempt_id == 2) {
+      EXPECT_EQ(c.exit_code, 4);
+    }
+  }
+  EXPECT_TRUE(fs::exists(dir / "a1/result.json"));
+  EXPECT_NE(std::ifstream(dir / "a2/worker.err").peek(), EOF);
+}
+
+TEST(LocalExecutor, TimeoutKillsTheWorker) {
+  TempDir dir;
+  LocalExecutor e(fake_worker());
+  auto info = e.launch(request(dir, 1, 0.67, 0.5));
+  auto done = wait_all(e);
+  ASSERT_EQ(done.size(), 1u);
+  EXPECT_TRUE(done[0].timed_out);
+  EXPECT_FALSE(process_alive(*info.pid, ""));
+}
+
+TEST(LocalExecutor, CancelStopsTheWorker) {
+  TempDir dir;
+  LocalExecutor e(fake_worker());
+  auto info = e.launch(request(dir, 1, 0.67));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_TRUE(process_alive(*info.pid, (dir / "a1").string()));
+  e.cancel(1);
+  EXPECT_EQ(e.running(), 0);
+  EXPECT_FALSE(process_alive(*info.pid, ""));
+}
+
+TEST(LocalExecutor, ReattachAdoptsALiveWorkerOnly) {
+  TempDir dir;
+  LocalExecutor first(fake_worker());
+  auto info = first.launch(request(dir, 1, 0.65));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // until it has exec'd
+  AttemptRecord rec;
+  rec.attempt_id = 1;
+  rec.host = host_name();
+  rec.pid = info.pid;
+  rec.work_dir = dir / "a1";
+  LocalExecutor second(fake_worker());
+  EXPECT_EQ(second.reattach(rec), Reattach::adopted);
+  auto done = wait_all(second);
+  ASSERT_EQ(done.size(), 1u);
+  EXPECT_FALSE(done[0].exit_code);  // not our child: status unknown
+  EXPECT_TRUE(fs::exists(dir / "a1/result.json"));
+  first.cancel(1);  // reaps the zombie
+  EXPECT_EQ(second.reattach(rec), Reattach::gone);
+  rec.pid = ::getpid();  // alive, but not that attempt's process
+  EXPECT_EQ(second.reattach(rec), Reattach::gone);
+  rec.host = "elsewhere";
+  EXPECT_EQ(second.reattach(rec), Reattach::gone);
+}
+
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// `jamlab run` with the script worker, SIGKILLed twice mid-run: the third run finishes the
+// study with every job run to completion exactly as often as needed and nothing duplicated.
+TEST(LocalExecutor, JamlabSurvivesSigkill) {
+  TempDir dir;
+  std::ofstream(dir / "study.json") << R"({
+    "name": "kill", "seed": 5, "base": {"scene": {"n": 10}, "protocol": {}},
+    "stages": [
+      {"name": "g", "kind": "grid", "axes": {"protocol.phi": [0.60, 0.61, 0.62, 0.63, 0.645, 0.65]}},
+      {"name": "b", "kind": "bisection", "lo": 0.6, "hi": 0.7, "tolerance": 0.02}
+    ]})";
+  std::string jamlab = (test::bin_dir() / "jamlab").string();
+  std::vector<std::string> cmd = {
+      jamlab, "run",      (dir / "study.json").string(), "--db", (dir / "k.db").string(), "--jobs",
+      "2",    "--worker", fake_worker().string()};
+  ::setenv("FAKE_WORKER_SLEEP", "0.3", 1);
+  for (int threshold : {2, 6}) {
+    pid_t pid = spawn(cmd, dir / "log");
+    ASSERT_GT(pid, 0);
+    // Kill it wherever it is once that many results are in.
+    for (int i = 0; i < 300; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (!fs::exists(dir / "k.db")) continue;
+      Db reader(dir / "k.db");
+      Statement has(reader, "SELECT 1 FROM sqlite_master WHERE name='results'");
+      if (!has.step()) continue;
+      Statement n(reader, "SELECT COUNT(*) FROM results");
+      n.step();
+      if (n.int64(0) >= threshold) break;
+    }
+    ::kill(pid, SIGKILL);
+    EXPECT_EQ(wait_exit(pid), 128 + SIGKILL) << slurp(dir / "log");
+  }
+  int rc = wait_exit(spawn(cmd, dir / "log"));
+  ASSERT_EQ(rc, 0) << slurp(dir / "log");
+  Db db(dir / "k.db");
+  auto scalar = [&](const std::string& sql) {
+    Statement q(db, sql);
+    q.step();
+    return q.int64(0);
+  };
+  EXPECT_EQ(scalar("SELECT COUNT(*) FROM jobs WHERE state != 'done'"), 0);
+  EXPECT_EQ(scalar("SELECT COUNT(*) FROM results"), scalar("SELECT COUNT(*) FROM jobs"));
+  EXPECT_EQ(scalar("SELECT COUNT(*) FROM attempts WHERE state='running'"), 0);
+  EXPECT_EQ(scalar("SELECT COUNT(*) FROM sessions WHERE end_reason='died'"), 2);
+  EXPECT_EQ(scalar("SELECT COUNT(*) FROM attempts WHERE state='succeeded'"),
+            scalar("SELECT COUNT(*) FROM jobs"));
+  Statement b(db, "SELECT status, lo, hi FROM bisections");
+  ASSERT_TRUE(b.step());
+  EXPECT_EQ(b.text(0), "converged");
+  EXPECT_LE(b.real(1), 0.64);
+  EXPECT_GE(b.real(2), 0.64);
+}
+
+TEST(LocalExecutor, WorkerRejectsBadJobsBeforeAnythingRuns) {
+  TempDir dir;
+  std::ofstream(dir / "study.json") << R"({
+    "name": "pre", "base": {"scene": {"n": 10}, "protocol": {}},
+    "stages": [{"name": "g", "kind": "grid",
+                "axes": {"scene.force_law": ["hertz_mindlin", "bogus"], "protocol.phi": [0.6]}}]})";
+  std::vector<std::string> cmd = {(test::bin_dir() / "jamlab").string(),
+                                  "run",
+                                  (dir / "study.json").string(),
+                                  "--db",
+                                  (dir / "p.db").string(),
+                                  "--worker",
+                                  fake_worker().string()};
+  EXPECT_EQ(wait_exit(spawn(cmd, dir / "log")), 2);
+  std::string log = slurp(dir / "log");
+  EXPECT_NE(log.find("stages[0] (g), combination 1"), std::string::npos) << log;
+  EXPECT_NE(log.find("scene.force_law: \"bogus\""), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(dir / "p.db"));
+  EXPECT_FALSE(fs::exists(dir / "p-runs"));
+}
+
+TEST(LocalExecutor, CtrlCStopsWorkersAndResumes) {
+  TempDir dir;
+  std::ofstream(dir / "study.json") << R"({
+    "name": "int", "seed": 5, "base": {"scene": {"n": 10}, "protocol": {}},
+    "stages": [{"name": "g", "kind": "grid", "axes": {"protocol.phi": [0.60, 0.61, 0.62, 0.63]}}]})";
+  std::string jamlab = (test::bin_dir() / "jamlab").string();
+  std::vector<std::string> cmd = {
+      jamlab, "run",      (dir / "study.json").string(), "--db", (dir / "i.db").string(), "--jobs",
+      "2",    "--worker", fake_worker().string()};
+  ::setenv("FAKE_WORKER_SLEEP", "1", 1);
+  pid_t pid = spawn(cmd, dir / "log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ::kill(pid, SIGINT);
+  EXPECT_EQ(wait_exit(pid), 130) << slurp(dir / "log");
+  {
+    Db db(dir / "i.db");
+    Statement q(db, "SELECT COUNT(*) FROM attempts WHERE state='cancelled'");
+    q.step();
+    EXPECT_EQ(q.int64(0), 2);
+  }
+  ::setenv("FAKE_WORKER_SLEEP", "0.1", 1);
+  EXPECT_EQ(wait_exit(spawn(cmd, dir / "log")), 0) << slurp(dir / "log");
+}
+
+}  // namespace
+}  // namespace jamlab::orch

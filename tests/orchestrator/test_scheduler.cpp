@@ -1,0 +1,542 @@
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "db/migrations.hpp"
+#include "exec/dry_run_executor.hpp"
+#include "sched/scheduler.hpp"
+#include "study/study_parser.hpp"
+#include "test_support.hpp"
+
+namespace jamlab::orch {
+namespace {
+
+using nlohmann::json;
+using test::TempDir;
+
+struct Harness {
+  TempDir dir;
+  std::unique_ptr<Db> db;
+  Study study;
+
+  explicit Harness(const json& s) : study(parse_study(s)) { reopen(); }
+  void reopen() {
+    db.reset();
+    db = std::make_unique<Db>(dir / "study.db");
+    migrate(*db);
+  }
+  SchedulerOptions options(int slots = 2) {
+    SchedulerOptions o;
+    o.slots = slots;
+    o.runs_dir = dir / "runs";
+    o.host = "test-host";
+    o.pid = 1;  // never alive as "jamlab": an old session of ours counts as dead
+    o.poll = std::chrono::milliseconds(0);
+    return o;
+  }
+  RunSummary run(FakeExecutor& exec, SchedulerOptions o) {
+    Scheduler s(*db, study, exec, o);
+    return s.run();
+  }
+  RunSummary run(FakeExecutor& exec, int slots = 2) { return run(exec, options(slots)); }
+  std::int64_t scalar(const std::string& sql) {
+    Statement q(*db, sql);
+    q.step();
+    return q.is_null(0) ? -1 : q.int64(0);
+  }
+  std::string text(const std::string& sql) {
+    Statement q(*db, sql);
+    if (!q.step()) return "";
+    return q.text(0);
+  }
+  // Everything a user would compare between two runs, without timings and ids.
+  std::string fingerprint() {
+    std::string out;
+    Statement r(
+        *db,
+        "SELECT j.hash, j.state, r.status, r.classification, r.phi, r.pressure, r.z FROM jobs j"
+        " LEFT JOIN results r ON r.job_id=j.id ORDER BY j.hash");
+    while (r.step()) {
+      for (int i = 0; i < r.columns(); ++i) out += r.text(i) + "|";
+      out += "\n";
+    }
+    Statement b(
+        *db,
+        "SELECT h.hash, b.status, b.lo, b.hi, b.phi_c, b.probes, b.anomalies FROM bisections b"
+        " JOIN histories h ON h.id=b.history_id ORDER BY h.hash");
+    while (b.step()) {
+      for (int i = 0; i < b.columns(); ++i) out += b.text(i) + "|";
+      out += "\n";
+    }
+    Statement f(
+        *db,
+        "SELECT h.hash, f.mode, f.status, f.phi_c, f.alpha, f.beta, f.z_c, f.n_points FROM fits f"
+        " JOIN histories h ON h.id=f.history_id ORDER BY h.hash, f.mode");
+    while (f.step()) {
+      for (int i = 0; i < f.columns(); ++i) out += f.text(i) + "|";
+      out += "\n";
+    }
+    return out;
+  }
+};
+
+json grid_study(std::vector<double> phis, std::vector<double> rates) {
+  return {{"name", "grid"},
+          {"seed", 1},
+          {"base", {{"scene", {{"n", 10}}}, {"protocol", json::object()}}},
+          {"execution", {{"max_attempts", 3}, {"timeout_s", 50}}},
+          {"stages",
+           {{{"name", "g"},
+             {"kind", "grid"},
+             {"axes", {{"protocol.phi", phis}, {"protocol.rate", rates}}}}}}};
+}
+
+TEST(Scheduler, GridRunsEveryPointOnceAndARerunDuplicatesNothing) {
+  Harness h(grid_study({0.6, 0.62, 0.64}, {0.01, 0.1}));
+  FakeExecutor exec(test::fake_ok);
+  auto s = h.run(exec);
+  EXPECT_TRUE(s.finished);
+  EXPECT_EQ(exec.launched.size(), 6u);
+  EXPECT_EQ(s.jobs_done, 6);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM results"), 6);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM distributions WHERE kind='z_distribution'"), 6);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM measurements WHERE name='gamma'"), 6);
+  EXPECT_EQ(h.text("SELECT status FROM stages"), "done");
+  FakeExecutor again(test::fake_ok);
+  auto s2 = h.run(again);
+  EXPECT_TRUE(s2.finished);
+  EXPECT_TRUE(again.launched.empty());
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM jobs"), 6);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM studies"), 1);
+}
+
+TEST(Scheduler, EveryStateChangeHasItsEvent) {
+  Harness h(grid_study({0.6, 0.62}, {0.01}));
+  FakeExecutor exec(test::fake_ok);
+  h.run(exec);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM events WHERE kind='job.created'"), 2);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM events WHERE kind='attempt.started'"), 2);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM events WHERE kind='attempt.succeeded'"), 2);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM events WHERE kind='result.ingested'"), 2);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM events WHERE kind='job.done'"), 2);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM attempts WHERE pid IS NOT NULL AND host='fakehost'"
+                     " AND ended_at IS NOT NULL AND exit_code=0 AND reason='ok'"),
+            2);
+}
+
+TEST(Scheduler, SeedsAreDerivedAndStable) {
+  Harness h(grid_study({0.6, 0.62}, {0.01, 0.1}));
+  FakeExecutor exec(test::fake_ok);
+  h.run(exec);
+  std::set<std::int64_t> seeds;
+  for (const auto& j : exec.launched) seeds.insert(j["scene"]["seed"].get<std::int64_t>());
+  EXPECT_EQ(seeds.size(), 2u);  // one per rate (history), shared by both phis
+  Harness other(grid_study({0.6, 0.62}, {0.01, 0.1}));
+  FakeExecutor exec2(test::fake_ok);
+  other.run(exec2);
+  EXPECT_EQ(exec.launched, exec2.launched);
+}
+
+TEST(Scheduler, JobsLimitIsRespected) {
+  for (int slots : {1, 2, 3}) {
+    Harness h(grid_study({0.6, 0.61, 0.62, 0.63, 0.64}, {0.01, 0.1}));
+    FakeExecutor exec([](const json& j, int a) {
+      auto o = test::fake_ok(j, a);
+      o.ticks = 3;
+      return o;
+    });
+    h.run(exec, slots);
+    EXPECT_EQ(exec.max_concurrent, slots);
+    EXPECT_EQ(exec.launched.size(), 10u);
+  }
+}
+
+TEST(Scheduler, OrderingProbesFirstThenGridInStudyOrder) {
+  json s = test::small_study(true);
+  s["stages"].erase(1);  // no scaling: probes then grid
+  Harness h(s);
+  FakeExecutor exec(test::fake_ok);
+  h.run(exec, 1);
+  ASSERT_EQ(exec.launched.size(), 2u * (2 + 4) + 6u);
+  std::vector<std::pair<double, double>> grid_order;
+  bool grid_started = false;
+  for (const auto& j : exec.launched) {
+    bool grid = !j["scene"].contains("force_law");
+    if (grid) grid_started = true;
+    if (grid)
+      grid_order.emplace_back(j["protocol"]["phi"], j["protocol"]["rate"]);
+    else
+      EXPECT_FALSE(grid_started) << "a probe ran after grid jobs: " << j.dump();
+  }
+  // Grid jobs in the order written: phi axis outer, rate inner (rate 0.01 duplicates none).
+  std::vector<std::pair<double, double>> expect = {{0.60, 0.01}, {0.60, 0.1},  {0.62, 0.01},
+                                                   {0.62, 0.1},  {0.64, 0.01}, {0.64, 0.1}};
+  EXPECT_EQ(grid_order, expect);
+}
+
+TEST(Scheduler, BisectionFindsPhiCForEachHistory) {
+  Harness h(test::small_study());
+  FakeExecutor exec(test::fake_ok);
+  auto s = h.run(exec);
+  EXPECT_TRUE(s.finished);
+  Statement q(
+      *h.db,
+      "SELECT force_law, status, lo, hi, phi_c, probes, anomalies FROM v_phi_c ORDER BY force_law");
+  int n = 0;
+  while (q.step()) {
+    double truth = q.text(0) == "emulsion_linear" ? 0.645 : 0.60;
+    EXPECT_EQ(q.text(1), "converged");
+    EXPECT_LT(q.real(2), truth);
+    EXPECT_GE(q.real(3), truth);
+    EXPECT_LE(q.real(3) - q.real(2), 0.01 + 1e-12);
+    EXPECT_NEAR(q.real(4), truth, 0.005);
+    EXPECT_EQ(q.int64(5), 2 + 4);
+    EXPECT_EQ(q.int64(6), 0);
+    ++n;
+  }
+  EXPECT_EQ(n, 2);
+  EXPECT_GT(h.scalar("SELECT COUNT(*) FROM events WHERE kind='bisection.round'"), 0);
+}
+
+TEST(Scheduler, ScalingFitsEachHistory) {
+  Harness h(test::small_study());
+  FakeExecutor exec(test::fake_ok);
+  h.run(exec);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM fits WHERE status='ok'"), 4);  // 2 histories x 2 modes
+  Statement q(*h.db,
+              "SELECT system, phi_c, z_c, alpha, beta, phi_c_fit FROM v_table ORDER BY system");
+  int n = 0;
+  while (q.step()) {
+    EXPECT_NEAR(q.real(3), 1.25, 0.05) << q.text(0);  // fake physics: alpha 1.25
+    EXPECT_NEAR(q.real(4), 0.5, 0.05) << q.text(0);
+    EXPECT_NEAR(q.real(2), 6.0, 0.1) << q.text(0);
+    ++n;
+  }
+  EXPECT_EQ(n, 2);
+  EXPECT_EQ(h.text("SELECT group_concat(status) FROM (SELECT status FROM stages ORDER BY idx)"),
+            "done,done");
+}
+
+TEST(Scheduler, NonMonotoneAnswerIsRecorded) {
+  json s = test::small_study();
+  s["stages"] = {{{"name", "b"},
+                  {"kind", "bisection"},
+                  {"lo", 0.55},
+                  {"hi", 0.70},
+                  {"tolerance", 0.01},
+                  {"probes_per_round", 3},
+                  {"verify_bracket", false}}};
+  Harness h(s);
+  FakeExecutor exec([](const json& j, int a) {
+    auto o = test::fake_ok(j, a);
+    double phi = j["protocol"]["phi"];
+    if (std::fabs(phi - 0.5875) < 1e-9) {  // a jammed pocket below phi_c
+      (*o.result)["classification"] = "jammed";
+      (*o.result)["pressure"] = 10.0;
+    }
+    return o;
+  });
+  h.run(exec);
+  EXPECT_GE(h.scalar("SELECT anomalies FROM bisections"), 1);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM bisection_probes WHERE anomaly=1"), 2);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM events WHERE kind='bisection.anomaly'"), 1);
+}
+
+TEST(Scheduler, PressureThresholdCriterion) {
+  json s = test::small_study();
+  s["stages"] = {{{"name", "b"},
+                  {"kind", "bisection"},
+                  {"lo", 0.55},
+                  {"hi", 0.70},
+                  {"tolerance", 0.005},
+                  {"jammed", {{"pressure_above", 100.0}}},
+                  {"cases", {{{"scene.force_law", "emulsion_linear"}}}}}};
+  Harness h(s);
+  FakeExecutor exec(test::fake_ok);
+  h.run(exec);
+  // 2e4 d^1.25 > 100 needs d > 0.0145: the threshold moves the answer up.
+  Statement q(*h.db, "SELECT phi_c FROM bisections");
+  q.step();
+  EXPECT_NEAR(q.real(0), 0.645 + std::pow(100.0 / 2e4, 1 / 1.25), 0.005);
+}
+
+TEST(Scheduler, CrashedJobsAreRetriedUpToTheLimit) {
+  Harness h(grid_study({0.6}, {0.01}));
+  FakeExecutor flaky([](const json& j, int attempt) {
+    FakeOutcome o;
+    if (attempt < 3) {
+      o.exit_code = 139;
+      return o;
+    }
+    return test::fake_ok(j, attempt);
+  });
+  h.run(flaky);
+  EXPECT_EQ(flaky.launched_attempt_numbers, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(h.text("SELECT state FROM jobs"), "done");
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM attempts WHERE reason='crashed'"), 2);
+}
+
+TEST(Scheduler, RetryLimitThenFailedWithReason) {
+  Harness h(grid_study({0.6}, {0.01}));
+  FakeExecutor broken([](const json&, int) {
+    FakeOutcome o;
+    o.exit_code = 4;
+    o.result = json{{"status", "error"}, {"message", "segfault in neighbour list"}};
+    return o;
+  });
+  auto s = h.run(broken);
+  EXPECT_TRUE(s.finished);
+  EXPECT_EQ(s.jobs_failed, 1);
+  EXPECT_EQ(broken.launched.size(), 3u);  // max_attempts
+  EXPECT_EQ(h.text("SELECT state FROM jobs"), "failed");
+  EXPECT_EQ(h.text("SELECT failure_reason FROM jobs"),
+            "internal_error: segfault in neighbour list");
+}
+
+TEST(Scheduler, UnstableIsNotRetriedBlindly) {
+  Harness h(grid_study({0.6}, {0.01}));
+  FakeExecutor exec([](const json&, int) {
+    FakeOutcome o;
+    o.exit_code = 3;
+    o.result = json{{"status", "unstable"}, {"message", "NaN at step 1234"}};
+    return o;
+  });
+  h.run(exec);
+  EXPECT_EQ(exec.launched.size(), 1u);
+  EXPECT_EQ(h.text("SELECT failure_reason FROM jobs"), "unstable: NaN at step 1234");
+  EXPECT_EQ(h.text("SELECT status FROM results"), "unstable");
+}
+
+TEST(Scheduler, BadInputFailsAtOnce) {
+  Harness h(grid_study({0.6}, {0.01}));
+  FakeExecutor exec([](const json&, int) {
+    FakeOutcome o;
+    o.exit_code = 2;
+    o.result = json{{"status", "error"}, {"message", "scene.force_law: \"x\": unknown"}};
+    return o;
+  });
+  h.run(exec);
+  EXPECT_EQ(exec.launched.size(), 1u);
+  EXPECT_EQ(h.text("SELECT failure_reason FROM jobs").rfind("bad_input", 0), 0u);
+}
+
+TEST(Scheduler, CorruptResultIsNeverIngested) {
+  Harness h(grid_study({0.6}, {0.01}));
+  FakeExecutor exec([](const json& j, int attempt) {
+    if (attempt > 1) return test::fake_ok(j, attempt);
+    FakeOutcome o;
+    o.raw_result = "{\"status\": \"converged\", \"phi\": 0.6, \"pres";
+    return o;
+  });
+  h.run(exec);
+  EXPECT_EQ(h.text("SELECT reason FROM attempts WHERE number=1"), "corrupt_result");
+  EXPECT_EQ(h.scalar("SELECT attempt_id FROM results"),
+            h.scalar("SELECT id FROM attempts WHERE number=2"));
+}
+
+TEST(Scheduler, TimedOutAttemptsAreKilledAndRetried) {
+  json s = grid_study({0.6}, {0.01});
+  s["execution"]["timeout_s"] = 3;
+  s["execution"]["max_attempts"] = 2;
+  Harness h(s);
+  FakeExecutor exec([](const json&, int) {
+    FakeOutcome o;
+    o.never_ends = true;
+    return o;
+  });
+  h.run(exec);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM attempts WHERE reason='timed_out'"), 2);
+  EXPECT_EQ(h.text("SELECT failure_reason FROM jobs").rfind("timed_out", 0), 0u);
+}
+
+TEST(Scheduler, StaleRunningJobsAreRequeuedWithTheNextAttempt) {
+  Harness h(grid_study({0.6, 0.61, 0.62, 0.63}, {0.01}));
+  FakeExecutor first([](const json& j, int a) {
+    auto o = test::fake_ok(j, a);
+    o.ticks = j["protocol"]["phi"] == 0.6 ? 1 : 5;
+    return o;
+  });
+  auto o = h.options(3);
+  o.host = "dead-host";
+  o.crash_after = 1;  // dies with two attempts running
+  h.run(first, o);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM attempts WHERE state='running'"), 2);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM jobs WHERE state='running'"), 2);
+
+  h.reopen();
+  FakeExecutor second(test::fake_ok);
+  auto o2 = h.options(3);
+  o2.stale_after_s = 0;  // dead-host's heartbeat is stale
+  auto s = h.run(second, o2);
+  EXPECT_TRUE(s.finished);
+  EXPECT_EQ(s.jobs_done, 4);
+  EXPECT_EQ(
+      h.scalar("SELECT COUNT(*) FROM attempts WHERE state='lost' AND reason='orchestrator_died'"),
+      2);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM sessions WHERE end_reason='died'"), 1);
+  std::multiset<int> numbers(second.launched_attempt_numbers.begin(),
+                             second.launched_attempt_numbers.end());
+  EXPECT_EQ(numbers, (std::multiset<int>{1, 2, 2}));
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM jobs WHERE failures > 0"), 0);  // lost is not a failure
+}
+
+TEST(Scheduler, OrphanThatFinishedIsIngestedNotRerun) {
+  Harness h(grid_study({0.6, 0.61}, {0.01}));
+  FakeExecutor first([](const json& j, int a) {
+    auto o = test::fake_ok(j, a);
+    o.ticks = j["protocol"]["phi"] == 0.6 ? 1 : 5;
+    return o;
+  });
+  auto o = h.options(2);
+  o.host = "dead-host";
+  o.crash_after = 1;
+  h.run(first, o);
+  std::string running_hash = h.text("SELECT j.hash FROM jobs j WHERE state='running'");
+  ASSERT_FALSE(running_hash.empty());
+  // The orphan finishes while nobody watches: its result is written in its directory.
+  std::filesystem::path dir = h.text("SELECT work_dir FROM attempts WHERE state='running'");
+  json job = json::parse(std::ifstream(dir / "job.json"));
+  std::ofstream(dir / "result.json") << test::fake_result(job).dump();
+
+  h.reopen();
+  FakeExecutor second(test::fake_ok);
+  auto o2 = h.options(2);
+  o2.stale_after_s = 0;
+  h.run(second, o2);
+  EXPECT_TRUE(second.launched.empty());
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM events WHERE kind='attempt.recovered'"), 1);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM jobs WHERE state='done'"), 2);
+}
+
+TEST(Scheduler, LiveProcessIsAdoptedNotRerun) {
+  Harness h(grid_study({0.6, 0.61}, {0.01}));
+  FakeExecutor first([](const json& j, int a) {
+    auto o = test::fake_ok(j, a);
+    o.ticks = j["protocol"]["phi"] == 0.6 ? 1 : 5;
+    return o;
+  });
+  auto o = h.options(2);
+  o.host = "dead-host";
+  o.crash_after = 1;
+  h.run(first, o);
+  std::string hash = h.text("SELECT hash FROM jobs WHERE state='running'");
+  h.reopen();
+  FakeExecutor second(test::fake_ok);
+  second.alive_hashes.insert(hash);
+  auto o2 = h.options(2);
+  o2.stale_after_s = 0;
+  h.run(second, o2);
+  EXPECT_EQ(second.reattached, 1);
+  EXPECT_TRUE(second.launched.empty());
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM events WHERE kind='attempt.reattached'"), 1);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM jobs WHERE state='done'"), 2);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM attempts"), 2);
+  EXPECT_TRUE(h.scalar("SELECT exit_code IS NULL FROM attempts WHERE number=1 AND session_id=2"));
+}
+
+TEST(Scheduler, ALiveOrchestratorElsewhereIsRespected) {
+  Harness h(grid_study({0.6, 0.61}, {0.01}));
+  // A session on another host with a fresh heartbeat.
+  h.db->exec(
+      "INSERT INTO sessions(host, pid, command, executor, slots, started_at, heartbeat_at)"
+      " VALUES ('other-host', 77, 'jamlab run', 'local', 1, strftime('%Y-%m-%dT%H:%M:%fZ','now'),"
+      " strftime('%Y-%m-%dT%H:%M:%fZ','now'))");
+  FakeExecutor exec(test::fake_ok);
+  EXPECT_THROW(h.run(exec), DatabaseBusy);
+  EXPECT_TRUE(exec.launched.empty());
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM jobs"), 0);
+}
+
+TEST(Scheduler, InterruptedAndResumedEqualsUninterrupted) {
+  Harness whole(test::small_study(true));
+  FakeExecutor exec(test::fake_ok);
+  whole.run(exec, 2);
+  std::string expected = whole.fingerprint();
+
+  for (int crash_at : {1, 3, 7, 15}) {
+    Harness parts(test::small_study(true));
+    int total = 0;
+    for (int session = 0; session < 50; ++session) {
+      FakeExecutor e([](const json& j, int a) {
+        auto o = test::fake_ok(j, a);
+        o.ticks = 1 + static_cast<int>(j["protocol"].value("phi", 0.0) * 1000) % 3;
+        return o;
+      });
+      auto o = parts.options(2);
+      o.host = fmt::format("host-{}", session);
+      o.stale_after_s = 0;
+      o.crash_after = crash_at;
+      auto s = parts.run(e, o);
+      total += s.handled;
+      parts.reopen();
+      if (s.finished) break;
+    }
+    EXPECT_EQ(parts.scalar("SELECT COUNT(*) FROM jobs WHERE state IN ('pending', 'running')"), 0);
+    if (crash_at == 1) {
+      EXPECT_GT(parts.scalar("SELECT COUNT(*) FROM attempts WHERE state='lost'"), 0);
+    }
+    EXPECT_EQ(parts.fingerprint(), expected) << "crashing every " << crash_at << " events";
+  }
+}
+
+TEST(Scheduler, ChangedStudyIsRefusedOrANewVersion) {
+  json s = grid_study({0.6}, {0.01});
+  Harness h(s);
+  FakeExecutor exec(test::fake_ok);
+  h.run(exec);
+  json changed = grid_study({0.6, 0.65}, {0.01});
+  Study st = parse_study(changed);
+  FakeExecutor e2(test::fake_ok);
+  {
+    Scheduler sched(*h.db, st, e2, h.options());
+    try {
+      sched.run();
+      FAIL() << "expected a refusal";
+    } catch (const StudyConflict& e) {
+      EXPECT_NE(std::string(e.what()).find("stages[0].axes.protocol.phi"), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("--new-version"), std::string::npos);
+    }
+  }
+  EXPECT_TRUE(e2.launched.empty());
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM studies"), 1);
+  h.reopen();
+  auto o = h.options();
+  o.allow_new_version = true;
+  Scheduler sched(*h.db, st, e2, o);
+  sched.run();
+  EXPECT_EQ(h.scalar("SELECT MAX(version) FROM studies"), 2);
+  EXPECT_EQ(e2.launched.size(), 1u);  // phi 0.6 is reused from version 1
+}
+
+TEST(Scheduler, EditingTheDescriptionIsNotAChange) {
+  json s = grid_study({0.6}, {0.01});
+  Harness h(s);
+  FakeExecutor exec(test::fake_ok);
+  h.run(exec);
+  s["description"] = "now with prose";
+  Study st = parse_study(s);
+  FakeExecutor again(test::fake_ok);
+  Scheduler sched(*h.db, st, again, h.options());
+  EXPECT_NO_THROW(sched.run());
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM studies"), 1);
+  EXPECT_TRUE(again.launched.empty());
+}
+
+TEST(Scheduler, DryRunRecordsNothing) {
+  Harness h(test::small_study(true));
+  std::ostringstream out;
+  DryRunExecutor dry("/path/to/jamlab-worker", out);
+  Scheduler s(*h.db, h.study, dry, h.options());
+  int n = s.plan();
+  EXPECT_EQ(n, 4 + 6);  // lo and hi of both bisections, the whole grid
+  EXPECT_NE(out.str().find("/path/to/jamlab-worker run"), std::string::npos);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM jobs"), 0);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM studies"), 0);
+}
+
+}  // namespace
+}  // namespace jamlab::orch

@@ -1,0 +1,179 @@
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "study/study_parser.hpp"
+#include "test_support.hpp"
+
+namespace jamlab::orch {
+namespace {
+
+using nlohmann::json;
+
+json valid() {
+  return json::parse(R"({
+    "name": "v", "seed": 1,
+    "base": {"scene": {"n": 100}, "protocol": {"rate": 0.01}},
+    "stages": [
+      {"name": "g", "kind": "grid", "axes": {"protocol.phi": [0.6, 0.62], "scene.friction": [0.3, "infinity"]}},
+      {"name": "b", "kind": "bisection", "lo": 0.55, "hi": 0.7, "tolerance": 0.001},
+      {"name": "s", "kind": "scaling", "bisection": "b", "dphi": {"min": 1e-4, "max": 1e-1, "count": 6}}
+    ]})");
+}
+
+// Expects exactly one problem mentioning every fragment (the path, the value).
+void expect_problem(const json& study, std::vector<std::string> fragments) {
+  try {
+    parse_study(study);
+    FAIL() << "expected a StudyError";
+  } catch (const StudyError& e) {
+    ASSERT_EQ(e.problems().size(), 1u) << e.what();
+    for (const auto& f : fragments)
+      EXPECT_NE(e.problems()[0].find(f), std::string::npos)
+          << "'" << f << "' missing from: " << e.problems()[0];
+  }
+}
+
+TEST(StudyValidation, ValidStudyParses) {
+  Study s = parse_study(valid());
+  ASSERT_EQ(s.stages.size(), 3u);
+  EXPECT_EQ(s.stages[0].combinations.size(), 4u);
+  EXPECT_EQ(s.stages[1].combinations.size(), 1u);
+  EXPECT_EQ(s.stages[2].scaling.dphi.size(), 6u);
+  EXPECT_NEAR(s.stages[2].scaling.dphi.front(), 1e-4, 1e-15);
+  EXPECT_NEAR(s.stages[2].scaling.dphi.back(), 1e-1, 1e-12);
+  EXPECT_EQ(s.content_hash.size(), 64u);
+}
+
+TEST(StudyValidation, ShippedStudiesAreValid) {
+  for (const auto& e : std::filesystem::directory_iterator(test::source_dir() / "studies"))
+    if (e.path().extension() == ".json") {
+      EXPECT_NO_THROW(load_study(e.path())) << e.path();
+    }
+}
+
+TEST(StudyValidation, UnknownTopLevelKey) {
+  json s = valid();
+  s["stagez"] = 1;
+  expect_problem(s, {"stagez", "unknown key"});
+}
+
+TEST(StudyValidation, UnknownStageKey) {
+  json s = valid();
+  s["stages"][1]["tolerence"] = 0.01;
+  expect_problem(s, {"stages[1].tolerence", "0.01", "unknown key"});
+}
+
+TEST(StudyValidation, WrongType) {
+  json s = valid();
+  s["stages"][1]["lo"] = "0.55";
+  expect_problem(s, {"stages[1].lo", "\"0.55\"", "expected a number"});
+}
+
+TEST(StudyValidation, WrongTypeForInteger) {
+  json s = valid();
+  s["stages"][1]["max_probes"] = 2.5;
+  expect_problem(s, {"stages[1].max_probes", "2.5", "integer"});
+}
+
+TEST(StudyValidation, EmptyGridAxis) {
+  json s = valid();
+  s["stages"][0]["axes"]["protocol.phi"] = json::array();
+  expect_problem(s, {"stages[0].axes.protocol.phi", "[]", "empty"});
+}
+
+TEST(StudyValidation, GridWithoutAxes) {
+  json s = valid();
+  s["stages"][0].erase("axes");
+  expect_problem(s, {"stages[0]", "grid needs axes"});
+}
+
+TEST(StudyValidation, EmptyCases) {
+  json s = valid();
+  s["stages"][0]["cases"] = json::array();
+  expect_problem(s, {"stages[0].cases", "empty"});
+}
+
+TEST(StudyValidation, LoNotBelowHi) {
+  json s = valid();
+  s["stages"][1]["lo"] = 0.7;
+  expect_problem(s, {"stages[1].lo", "0.7", "less than hi"});
+}
+
+TEST(StudyValidation, ToleranceNotPositive) {
+  json s = valid();
+  s["stages"][1]["tolerance"] = 0;
+  expect_problem(s, {"stages[1].tolerance", "0", "> 0"});
+  s["stages"][1]["tolerance"] = -1e-3;
+  expect_problem(s, {"stages[1].tolerance", "-0.001", "> 0"});
+}
+
+TEST(StudyValidation, MissingRequiredField) {
+  json s = valid();
+  s["stages"][1].erase("hi");
+  expect_problem(s, {"stages[1].hi", "missing"});
+}
+
+TEST(StudyValidation, UnknownStageKind) {
+  json s = valid();
+  s["stages"][0]["kind"] = "sweep";
+  expect_problem(s, {"stages[0].kind", "\"sweep\"", "unknown stage kind"});
+}
+
+TEST(StudyValidation, NotAJobField) {
+  json s = valid();
+  s["stages"][0]["axes"]["rate"] = json::array({1, 2});
+  expect_problem(s, {"stages[0].axes.rate", "not a job field"});
+}
+
+TEST(StudyValidation, DuplicateStageName) {
+  json s = valid();
+  s["stages"].push_back(s["stages"][0]);
+  expect_problem(s, {"stages[3].name", "\"g\"", "duplicate"});
+}
+
+TEST(StudyValidation, ScalingNamesMissingBisection) {
+  json s = valid();
+  s["stages"][2]["bisection"] = "nope";
+  expect_problem(s, {"stages[2].bisection", "\"nope\"", "no stage"});
+}
+
+TEST(StudyValidation, ScalingNamesNonBisection) {
+  json s = valid();
+  s["stages"][2]["bisection"] = "g";
+  expect_problem(s, {"stages[2].bisection", "\"g\"", "not a bisection"});
+}
+
+TEST(StudyValidation, PhiAsBisectionAxis) {
+  json s = valid();
+  s["stages"][1]["axes"] = {{"protocol.phi", {0.6}}};
+  expect_problem(s, {"stages[1]", "protocol.phi"});
+}
+
+TEST(StudyValidation, BadDphiRange) {
+  json s = valid();
+  s["stages"][2]["dphi"]["min"] = 0.2;
+  expect_problem(s, {"stages[2].dphi.min", "0.2", "less than max"});
+}
+
+TEST(StudyValidation, StagesEmpty) {
+  json s = valid();
+  s["stages"] = json::array();
+  expect_problem(s, {"stages", "[]", "empty"});
+}
+
+TEST(StudyValidation, AllProblemsReportedAtOnce) {
+  json s = valid();
+  s["stages"][1]["lo"] = 0.9;
+  s["stages"][1]["tolerance"] = -1;
+  s["bogus"] = true;
+  try {
+    parse_study(s);
+    FAIL();
+  } catch (const StudyError& e) {
+    EXPECT_EQ(e.problems().size(), 3u) << e.what();  // bogus, lo >= hi, tolerance
+  }
+}
+
+}  // namespace
+}  // namespace jamlab::orch
