@@ -42,6 +42,9 @@ class Reader {
   }
   template <class T>
   void get_array(std::vector<T>& v, std::size_t n) {
+    if (n > (bytes_.size() - pos_) / sizeof(T))  // also catches counts whose size overflows
+      throw std::runtime_error("checkpoint \"" + path_ + "\" is truncated or corrupt (count " +
+                               std::to_string(n) + ")");
     need(sizeof(T) * n);
     v.resize(n);
     std::memcpy(v.data(), bytes_.data() + pos_, sizeof(T) * n);
@@ -51,7 +54,7 @@ class Reader {
 
  private:
   void need(std::size_t k) {
-    if (pos_ + k > bytes_.size())
+    if (k > bytes_.size() - pos_)
       throw std::runtime_error("checkpoint \"" + path_ + "\" is truncated");
   }
   const std::vector<char>& bytes_;
@@ -85,8 +88,11 @@ void write_checkpoint(const std::string& path, const System& sys, const Checkpoi
   w.put_array(p.pos), w.put_array(p.vel), w.put_array(p.force);
   w.put_array(p.radius), w.put_array(p.mass);
   if (p.rotational()) w.put_array(p.omega), w.put_array(p.torque);
-  const std::vector<SpringRecord> springs =
-      p.rotational() ? sys.history.records(sys.list) : std::vector<SpringRecord>{};
+  // Before its first neighbour-list build a system keeps its springs as records.
+  const std::vector<SpringRecord> springs = !p.rotational() ? std::vector<SpringRecord>{}
+                                            : sys.list.row_start.empty()
+                                                ? sys.pending_springs
+                                                : sys.history.records(sys.list);
   w.put(static_cast<std::uint64_t>(springs.size()));
   w.put_array(springs);
   w.put(fnv1a(w.bytes.data(), w.bytes.size()));

@@ -5,6 +5,24 @@
 
 namespace jamlab {
 
+// The JSON path of `key` inside `parent` ("scene" + "radius" -> "scene.radius"). A key that is
+// empty or holds control characters is shown quoted with escapes (scene["a\u0000b"]), so a
+// field name is never blank and never cut short at a NUL.
+inline std::string field_path(const std::string& parent, const std::string& key) {
+  bool plain = !key.empty();
+  for (unsigned char c : key) plain = plain && c >= 0x20 && c != 0x7f;
+  if (plain) return parent.empty() ? key : parent + "." + key;
+  std::string quoted = "[\"";
+  static const char* hex = "0123456789abcdef";
+  for (unsigned char c : key) {
+    if (c < 0x20 || c == 0x7f || c == '"' || c == '\\')
+      quoted += std::string("\\u00") + hex[c >> 4] + hex[c & 15];
+    else
+      quoted += static_cast<char>(c);
+  }
+  return parent + quoted + "\"]";
+}
+
 // Bad input: the message names the field (a JSON path such as "scene.radius") and the value.
 class InputError : public std::runtime_error {
  public:

@@ -1,5 +1,6 @@
 #include "core/job.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -72,7 +73,19 @@ SceneSpec parse_scene(JsonFields f) {
     if (s.radii.empty()) throw InputError(poly.path("radii"), "must list at least one radius");
   }
   poly.finish();
-  s.damping = f.number("damping", default_damping(s), 0, kInf);
+  // Defaults derived from the scene's scales must be usable numbers; a scene whose scales
+  // overflow them (say R = 1e294 m) is refused at the field that made it so.
+  const double damping_default = default_damping(s);
+  const bool scales_ok = std::isfinite(damping_default) &&
+                         std::isfinite(default_pressure_floor(s)) &&
+                         std::isfinite(default_kinetic_floor(s)) && reference_time(s) > 0 &&
+                         std::isfinite(reference_time(s));
+  if (!scales_ok)
+    throw InputError(f.path(f.has("radius") ? "radius" : "n"),
+                     "the scene's time and pressure scales are not finite (radius " +
+                         std::to_string(s.radius) + " m, density " + std::to_string(s.density) +
+                         " kg/m^3): values out of physical range");
+  s.damping = f.number("damping", damping_default, 0, kInf);
   s.rotational_damping = f.number("rotational_damping", 0.0, 0, kInf);
   s.seed =
       static_cast<std::uint64_t>(f.integer("seed", 1, 0, std::numeric_limits<long long>::max()));
@@ -87,9 +100,14 @@ StartSpec parse_start(JsonFields f, const std::string& base_dir) {
     st.path = f.text("path", std::nullopt);
     if (st.path.empty()) throw InputError(f.path("path"), "must not be empty");
     std::filesystem::path p(st.path);
-    if (p.is_relative()) st.path = (std::filesystem::path(base_dir) / p).string();
-    if (!std::filesystem::exists(st.path))
-      throw InputError(f.path("path"), "no such file \"" + st.path + "\"");
+    std::error_code ec;
+    // Absolute, so that the resolved job reads the same file from any working directory.
+    if (p.is_relative()) p = std::filesystem::absolute(std::filesystem::path(base_dir) / p, ec);
+    st.path = p.lexically_normal().string();
+    const bool found = !ec && std::filesystem::is_regular_file(st.path, ec) && !ec;
+    if (!found)
+      throw InputError(f.path("path"), "no such file " + describe(nlohmann::json(st.path)) +
+                                           (ec ? " (" + ec.message() + ")" : ""));
   }
   f.finish();
   return st;
@@ -148,6 +166,7 @@ const char* force_law_name(ForceLawKind k) {
 }
 
 JobSpec parse_job(const nlohmann::json& job, const std::string& base_dir) {
+  check_depth(job, 16, "job");  // a job is at most four levels deep
   JsonFields top(job, "");
   JobSpec spec;
   spec.source = job;
@@ -181,8 +200,8 @@ JobSpec read_job_file(const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError("job", "\"" + path + "\" is not valid JSON: " + e.what());
+  } catch (const nlohmann::json::exception& e) {  // syntax, and numbers beyond double range
+    throw InputError("job", describe(nlohmann::json(path)) + " is not valid JSON: " + e.what());
   }
   return parse_job(j, std::filesystem::path(path).parent_path().string().empty()
                           ? "."

@@ -7,9 +7,33 @@ namespace jamlab {
 const nlohmann::json JsonFields::kEmpty = nlohmann::json::object();
 
 std::string describe(const nlohmann::json& v) {
-  std::string s = v.dump();
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  // Invalid UTF-8 is replaced, and the cut never splits a multi-byte character, so messages
+  // stay valid UTF-8 (they are written into result.json).
+  std::string s = v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  if (s.size() > 60) {
+    std::size_t cut = 57;
+    while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+    s = s.substr(0, cut) + "...";
+  }
   return s;
+}
+
+std::string JsonFields::path(const std::string& key) const {
+  return field_path(path_, key);
+}
+
+void check_depth(const nlohmann::json& root, int max_depth, const std::string& field) {
+  // Iterative: nlohmann's own copy, dump and comparison recurse and overflow the stack on
+  // pathological nesting, so this runs before anything else touches the document.
+  std::vector<std::pair<const nlohmann::json*, int>> todo{{&root, 0}};
+  while (!todo.empty()) {
+    auto [node, depth] = todo.back();
+    todo.pop_back();
+    if (depth > max_depth)
+      throw InputError(field, "nested deeper than " + std::to_string(max_depth) + " levels");
+    if (node->is_structured())
+      for (const auto& child : *node) todo.push_back({&child, depth + 1});
+  }
 }
 
 JsonFields::JsonFields(const nlohmann::json& obj, std::string path)
@@ -81,9 +105,12 @@ long long JsonFields::integer(const std::string& key, std::optional<long long> f
   }
   long long x = 0;
   if (v->is_number_integer()) {
-    x = v->is_number_unsigned() && v->get<unsigned long long>() > 9e18
-            ? std::numeric_limits<long long>::max()
-            : v->get<long long>();
+    if (v->is_number_unsigned() &&
+        v->get<unsigned long long>() >
+            static_cast<unsigned long long>(std::numeric_limits<long long>::max()))
+      fail(key, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                    describe(*v));
+    x = v->get<long long>();
   } else if (v->is_number_float() && std::isfinite(v->get<double>()) &&
              v->get<double>() == std::floor(v->get<double>()) &&
              std::abs(v->get<double>()) < 9e18) {

@@ -18,7 +18,7 @@ class JsonFields {
   JsonFields(const nlohmann::json& obj, std::string path);
 
   bool has(const std::string& key) const { return obj_.contains(key); }
-  std::string path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  std::string path(const std::string& key) const;
   const nlohmann::json& raw(const std::string& key);  // marks the key as read
 
   // A finite number in [lo, hi] (bounds exclusive where asked).
@@ -49,5 +49,8 @@ class JsonFields {
 };
 
 std::string describe(const nlohmann::json& v);  // the value as the user wrote it, shortened
+
+// Refuses documents nested deeper than max_depth (InputError on `field`), without recursion.
+void check_depth(const nlohmann::json& root, int max_depth, const std::string& field);
 
 }  // namespace jamlab

@@ -20,14 +20,19 @@ using Handler = std::function<void(const std::string& path, const nlohmann::json
 void read_object(const nlohmann::json& object, const std::string& path,
                  const std::map<std::string, Handler>& handlers) {
   if (object.is_null()) return;
-  if (!object.is_object()) throw InputError(path, "must be an object, got " + object.dump());
+  if (!object.is_object())
+    throw InputError(path,
+                     "must be an object, got " +
+                         object.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   for (const auto& [key, value] : object.items()) {
     const auto it = handlers.find(key);
-    const std::string child = path + "." + key;
+    const std::string child = field_path(path, key);
     if (it == handlers.end()) {
       std::string known;
       for (const auto& [name, handler] : handlers) known += (known.empty() ? "" : ", ") + name;
-      throw InputError(child, "unknown key (known: " + known + "), value " + value.dump());
+      throw InputError(child,
+                       "unknown key (known: " + known + "), value " +
+                           value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     }
     it->second(child, value);
   }
@@ -36,8 +41,8 @@ void read_object(const nlohmann::json& object, const std::string& path,
 Handler bins_field(int& target) {
   return [&target](const std::string& path, const nlohmann::json& v) {
     if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > kMaxBins) {
-      throw InputError(
-          path, "must be an integer in [1, " + std::to_string(kMaxBins) + "], got " + v.dump());
+      throw InputError(path, "must be an integer in [1, " + std::to_string(kMaxBins) + "], got " +
+                                 v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     }
     target = v.get<int>();
   };
@@ -45,7 +50,8 @@ Handler bins_field(int& target) {
 
 double positive_number(const std::string& path, const nlohmann::json& v) {
   if (!v.is_number() || !(v.get<double>() > 0) || !std::isfinite(v.get<double>())) {
-    throw InputError(path, "must be a positive finite number, got " + v.dump());
+    throw InputError(path, "must be a positive finite number, got " +
+                               v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   }
   return v.get<double>();
 }
@@ -68,7 +74,9 @@ Handler optional_positive_field(std::optional<double>& target) {
 
 Handler bool_field(bool& target) {
   return [&target](const std::string& path, const nlohmann::json& v) {
-    if (!v.is_boolean()) throw InputError(path, "must be true or false, got " + v.dump());
+    if (!v.is_boolean())
+      throw InputError(path, "must be true or false, got " +
+                                 v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     target = v.get<bool>();
   };
 }
@@ -89,9 +97,14 @@ MeasureSettings parse_measure_settings(const nlohmann::json& block) {
                        {"log_min", optional_positive_field(f.log_min)},
                        {"log_max", optional_positive_field(f.log_max)}});
           if (f.log_min && f.log_max && !(*f.log_max > *f.log_min)) {
-            throw InputError(path + ".log_max",
-                             "must exceed log_min = " + nlohmann::json(*f.log_min).dump() +
-                                 ", got " + nlohmann::json(*f.log_max).dump());
+            throw InputError(
+                path + ".log_max",
+                "must exceed log_min = " +
+                    nlohmann::json(*f.log_min)
+                        .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+                    ", got " +
+                    nlohmann::json(*f.log_max)
+                        .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
           }
         }},
        {"plasticity",
@@ -101,7 +114,9 @@ MeasureSettings parse_measure_settings(const nlohmann::json& block) {
               {{"bins", bins_field(s.plasticity_bins)},
                {"sliding_tolerance", [&](const std::string& p, const nlohmann::json& t) {
                   if (!t.is_number() || !(t.get<double>() >= 0) || !(t.get<double>() < 0.5)) {
-                    throw InputError(p, "must be a number in [0, 0.5), got " + t.dump());
+                    throw InputError(
+                        p, "must be a number in [0, 0.5), got " +
+                               t.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
                   }
                   s.sliding_tolerance = t.get<double>();
                 }}});
@@ -111,15 +126,24 @@ MeasureSettings parse_measure_settings(const nlohmann::json& block) {
           read_object(v, path,
                       {{"rmax", positive_field(s.rdf_rmax)}, {"dr", positive_field(s.rdf_dr)}});
           if (s.rdf_rmax / s.rdf_dr > kMaxBins) {
-            throw InputError(path + ".dr",
-                             "gives more than " + std::to_string(kMaxBins) +
-                                 " bins for rmax = " + nlohmann::json(s.rdf_rmax).dump() +
-                                 ", got " + nlohmann::json(s.rdf_dr).dump());
+            throw InputError(
+                path + ".dr",
+                "gives more than " + std::to_string(kMaxBins) + " bins for rmax = " +
+                    nlohmann::json(s.rdf_rmax)
+                        .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+                    ", got " +
+                    nlohmann::json(s.rdf_dr).dump(-1, ' ', false,
+                                                  nlohmann::json::error_handler_t::replace));
           }
           if (s.rdf_dr > s.rdf_rmax) {
-            throw InputError(path + ".dr",
-                             "must not exceed rmax = " + nlohmann::json(s.rdf_rmax).dump() +
-                                 ", got " + nlohmann::json(s.rdf_dr).dump());
+            throw InputError(
+                path + ".dr",
+                "must not exceed rmax = " +
+                    nlohmann::json(s.rdf_rmax)
+                        .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+                    ", got " +
+                    nlohmann::json(s.rdf_dr).dump(-1, ' ', false,
+                                                  nlohmann::json::error_handler_t::replace));
           }
         }},
        {"coordination",

@@ -1,6 +1,7 @@
 #include "measure/packing_io.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <string_view>
@@ -188,6 +189,13 @@ ExtxyzFile read_extxyz(const std::string& path) {
   if (!(p.friction >= 0))
     reader.fail("friction must be >= 0 or inf, found " + pairs.at("friction"));
 
+  // Every particle line holds at least two bytes per field: a count beyond what the file can
+  // hold is corrupt, and must be refused before it sizes any array.
+  std::error_code size_error;
+  const auto file_bytes = std::filesystem::file_size(path, size_error);
+  if (!size_error && static_cast<std::uintmax_t>(count) > file_bytes / 2)
+    reader.fail("particle count " + std::to_string(count) + " cannot fit in a file of " +
+                std::to_string(file_bytes) + " bytes");
   const auto n = static_cast<std::size_t>(count);
   std::size_t width = 0;
   for (const Column& c : columns) width += c.width;
@@ -224,8 +232,13 @@ ExtxyzFile read_extxyz(const std::string& path) {
         }
       } else if (c.name == "pos") {
         p.position[i] = vec("pos");
+        for (double x : p.position[i])
+          if (!std::isfinite(x))
+            reader.fail("position of particle " + std::to_string(i) + " is not finite");
       } else if (c.name == "radius") {
         p.radius[i] = need_double(reader, fields[f++], "radius");
+        if (!(p.radius[i] > 0) || !std::isfinite(p.radius[i]))
+          reader.fail("radius of particle " + std::to_string(i) + " must be finite and > 0");
       } else if (c.name == "mass") {
         p.mass[i] = need_double(reader, fields[f++], "mass");
       } else if (c.name == "velo") {

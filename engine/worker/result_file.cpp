@@ -82,8 +82,9 @@ nlohmann::json error_json(const nlohmann::json& job, const std::string& message,
 }
 
 void write_result(const std::string& out_dir, const nlohmann::json& result) {
-  measure::write_file_atomically(out_dir + "/result.json",
-                                 [&](std::ostream& o) { o << result.dump(2) << "\n"; });
+  measure::write_file_atomically(out_dir + "/result.json", [&](std::ostream& o) {
+    o << result.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  });
 }
 
 }  // namespace jamlab
