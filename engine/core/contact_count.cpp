@@ -1,5 +1,7 @@
 #include "core/contact_count.hpp"
 
+#include "core/touching_pairs.hpp"
+
 namespace jamlab {
 
 ContactCount count_contacts(const System& sys, std::vector<int>* per_particle) {
@@ -8,14 +10,7 @@ ContactCount count_contacts(const System& sys, std::vector<int>* per_particle) {
   std::vector<int>& z = per_particle ? *per_particle : local;
   z.assign(p.size(), 0);
   ContactCount c;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    for (std::uint32_t k = sys.list.row_start[i]; k < sys.list.row_start[i + 1]; ++k) {
-      const std::uint32_t j = sys.list.neighbour[k];
-      const Vec3 d = sys.box.minimum_image(p.pos[i] - p.pos[j]);
-      const double touch = p.radius[i] + p.radius[j];
-      if (dot(d, d) < touch * touch) ++z[i], ++z[j], ++c.contacts;
-    }
-  }
+  for_each_touching_pair(sys, [&](const TouchingPair& t) { ++z[t.i], ++z[t.j], ++c.contacts; });
   for (int k : z) c.carriers += k > 0;
   c.z =
       c.carriers > 0 ? 2.0 * static_cast<double>(c.contacts) / static_cast<double>(c.carriers) : 0;

@@ -5,6 +5,7 @@
 
 #include "core/integrator.hpp"
 #include "core/system.hpp"
+#include "core/touching_pairs.hpp"
 #include "measure/packing.hpp"
 
 namespace jamlab {
@@ -21,29 +22,20 @@ measure::Packing snapshot(const System& sys, const Law& law, double friction) {
     pk.position[i] = {p.pos[i].x, p.pos[i].y, p.pos[i].z};
     pk.velocity[i] = {p.vel[i].x, p.vel[i].y, p.vel[i].z};
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::uint32_t k = sys.list.row_start[i]; k < sys.list.row_start[i + 1]; ++k) {
-      const std::uint32_t j = sys.list.neighbour[k];
-      const Vec3 d = sys.box.minimum_image(p.pos[i] - p.pos[j]);
-      const double touch = p.radius[i] + p.radius[j];
-      const double r2 = dot(d, d);
-      if (r2 >= touch * touch) continue;
-      const double r = std::sqrt(r2);
-      const double xi = 0.5 * (touch - r);
-      const Vec3 fn = d * (law.normal(xi, 2 * p.radius[i] * p.radius[j] / touch) / r);
-      measure::Contact c;
-      c.i = static_cast<std::int64_t>(i);
-      c.j = j;
-      c.branch = {d.x, d.y, d.z};
-      c.overlap = xi;
-      c.fn = {fn.x, fn.y, fn.z};
-      if constexpr (Law::kTangential) {
-        const Vec3& s = sys.history.spring[k];
-        c.ft = {s.x, s.y, s.z};
-      }
-      pk.contacts.push_back(c);
+  for_each_touching_pair(sys, [&](const TouchingPair& t) {
+    const Vec3 fn = t.branch * (law.normal(t.overlap, t.r_eff) / t.distance);
+    measure::Contact c;
+    c.i = static_cast<std::int64_t>(t.i);
+    c.j = t.j;
+    c.branch = {t.branch.x, t.branch.y, t.branch.z};
+    c.overlap = t.overlap;
+    c.fn = {fn.x, fn.y, fn.z};
+    if constexpr (Law::kTangential) {
+      const Vec3& s = sys.history.spring[t.entry];
+      c.ft = {s.x, s.y, s.z};
     }
-  }
+    pk.contacts.push_back(c);
+  });
   return pk;
 }
 
@@ -82,18 +74,8 @@ namespace jamlab {
 // Elastic energy stored in the contacts, sum of U(xi) [J] (read-only).
 template <class Law>
 double contact_energy(const System& sys, const Law& law) {
-  const Particles& p = sys.particles;
   double u = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    for (std::uint32_t k = sys.list.row_start[i]; k < sys.list.row_start[i + 1]; ++k) {
-      const std::uint32_t j = sys.list.neighbour[k];
-      const Vec3 d = sys.box.minimum_image(p.pos[i] - p.pos[j]);
-      const double touch = p.radius[i] + p.radius[j];
-      const double r2 = dot(d, d);
-      if (r2 >= touch * touch) continue;
-      u += law.energy(0.5 * (touch - std::sqrt(r2)), 2 * p.radius[i] * p.radius[j] / touch);
-    }
-  }
+  for_each_touching_pair(sys, [&](const TouchingPair& t) { u += law.energy(t.overlap, t.r_eff); });
   return u;
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/system.hpp"
+#include "core/touching_pairs.hpp"
 
 namespace jamlab {
 
@@ -19,22 +20,13 @@ template <class Law>
 double stiffest_mode_omega(const System& sys, const Law& law) {
   const Particles& p = sys.particles;
   std::vector<double> row(p.size(), 0.0);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    for (std::uint32_t k = sys.list.row_start[i]; k < sys.list.row_start[i + 1]; ++k) {
-      const std::uint32_t j = sys.list.neighbour[k];
-      const Vec3 d = sys.box.minimum_image(p.pos[i] - p.pos[j]);
-      const double touch = p.radius[i] + p.radius[j];
-      const double r2 = dot(d, d);
-      if (r2 >= touch * touch) continue;
-      const double xi = 0.5 * (touch - std::sqrt(r2));
-      const double r_eff = 2 * p.radius[i] * p.radius[j] / touch;
-      double k_c = law.stiffness(xi, r_eff);
-      if constexpr (Law::kTangential)
-        k_c = std::max(k_c, 3.5 * law.tangential_stiffness(xi, r_eff));
-      row[i] += 2 * k_c;
-      row[j] += 2 * k_c;
-    }
-  }
+  for_each_touching_pair(sys, [&](const TouchingPair& t) {
+    double k_c = law.stiffness(t.overlap, t.r_eff);
+    if constexpr (Law::kTangential)
+      k_c = std::max(k_c, 3.5 * law.tangential_stiffness(t.overlap, t.r_eff));
+    row[t.i] += 2 * k_c;
+    row[t.j] += 2 * k_c;
+  });
   double lambda = 0;
   for (std::size_t i = 0; i < p.size(); ++i) lambda = std::max(lambda, row[i] * p.inv_mass[i]);
   return std::sqrt(lambda);

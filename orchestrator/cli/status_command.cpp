@@ -40,9 +40,28 @@ int status_command(const std::filesystem::path& file) {
                                st.opt_int64(4).value_or(0), st.opt_int64(5).value_or(0),
                                st.opt_int64(6).value_or(0));
     Statement b(d,
-                "SELECT label, status, lo, hi, probes, max_probes, phi_c, anomalies, message"
+                "SELECT v.label, v.status, v.lo, v.hi, v.probes, v.max_probes, v.phi_c, v.anomalies,"
+                " v.message,"
+                // The cost of the bisection: over every job its stage asked for on this
+                // history (probes, the trunk, replaced branches; not the scaling packings),
+                // the simulated steps (and compression steps), the worker wall times summed,
+                // and the span from the first attempt's start to the last one's end.
+                " (SELECT SUM(r.steps) FROM job_uses u JOIN results r ON r.job_id=u.job_id"
+                "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id),"
+                " (SELECT SUM(r.compression_steps) FROM job_uses u JOIN results r"
+                "  ON r.job_id=u.job_id WHERE u.history_id=v.history_id"
+                "  AND u.stage_id=hs.stage_id),"
+                " (SELECT SUM(r.wall_time) FROM job_uses u JOIN results r ON r.job_id=u.job_id"
+                "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id),"
+                " (SELECT (julianday(MAX(a.ended_at)) - julianday(MIN(a.started_at))) * 86400.0"
+                "  FROM job_uses u JOIN attempts a ON a.job_id=u.job_id"
+                "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id),"
+                " (SELECT COUNT(*) FROM job_uses u JOIN jobs j ON j.id=u.job_id"
+                "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id"
+                "  AND json_extract(j.spec, '$.protocol.start.kind')='checkpoint')"
                 " FROM v_phi_c v JOIN studies s ON s.name=v.study AND s.version=v.version"
-                " WHERE s.id=? ORDER BY history_id");
+                " JOIN histories hs ON hs.id=v.history_id"
+                " WHERE s.id=? ORDER BY v.history_id");
     b.bind(1, sid);
     bool header = false;
     while (b.step()) {
@@ -54,6 +73,11 @@ int status_command(const std::filesystem::path& file) {
           phi_c ? fmt::format("  phi_c {:.6f}", *phi_c) : "",
           b.int64(7) ? fmt::format("  ANOMALIES {}", b.int64(7)) : "",
           b.is_null(8) ? "" : "  (" + b.text(8) + ")");
+      std::cout << fmt::format(
+          "      cost: {} steps ({} compressing), worker wall {:.1f} s, elapsed {:.1f} s, {} "
+          "branched probes\n",
+          b.opt_int64(9).value_or(0), b.opt_int64(10).value_or(0), b.opt_real(11).value_or(0.0),
+          b.opt_real(12).value_or(0.0), b.opt_int64(13).value_or(0));
     }
   }
   Statement fails(d, "SELECT failure_reason, COUNT(*) FROM jobs WHERE state='failed' GROUP BY 1");

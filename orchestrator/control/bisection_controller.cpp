@@ -3,10 +3,14 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "study/job_builder.hpp"
+#include "util/canonical_json.hpp"
 #include "util/clock.hpp"
+#include "util/json_path.hpp"
 
 namespace jamlab::orch {
 
@@ -61,11 +65,92 @@ void BisectionController::save(Store& store, const Row& r) {
       .run();
 }
 
+std::vector<double> branch_marks(double lo, double hi) {
+  std::vector<double> marks;
+  for (int i = 0; i < kBranchMarks; ++i)
+    marks.push_back(round_phi(lo + (hi - lo) * i / kBranchMarks));
+  return marks;
+}
+
+namespace {
+bool is_branched(const nlohmann::json& spec) {
+  auto kind = get_dotted(spec, "protocol.start.kind");
+  return kind && kind->is_string() && kind->get<std::string>() == "checkpoint";
+}
+}  // namespace
+
+nlohmann::json BisectionController::trunk_spec(const Row& row) const {
+  nlohmann::json j = job_at_phi(row.history_spec, round_phi(params_.hi));
+  std::vector<double> marks = branch_marks(params_.lo, params_.hi);
+  if (auto old = get_dotted(j, "protocol.checkpoint_phi"); old && old->is_array())
+    for (const auto& m : *old)
+      if (m.is_number()) marks.push_back(m.get<double>());
+  std::sort(marks.begin(), marks.end());
+  marks.erase(std::unique(marks.begin(), marks.end()), marks.end());
+  set_dotted(j, "protocol.checkpoint_phi", marks);
+  return canonicalize(j);
+}
+
+nlohmann::json BisectionController::probe_spec(Store& store, const Row& row, double phi,
+                                               nlohmann::json* branch) const {
+  if (!stage_.bisection.branching) return job_at_phi(row.history_spec, phi);
+  if (round_phi(phi) == round_phi(params_.hi)) return trunk_spec(row);
+  nlohmann::json scratch = job_at_phi(row.history_spec, phi);
+  Statement q(store.db(),
+              "SELECT j.id, j.state, r.raw, a.work_dir FROM jobs j LEFT JOIN results r"
+              " ON r.job_id=j.id LEFT JOIN attempts a ON a.id=r.attempt_id WHERE j.hash=?");
+  q.bind(1, canonical_hash(trunk_spec(row)));
+  if (!q.step() || q.text(1) != "done" || q.is_null(2) || q.is_null(3)) return scratch;
+  std::int64_t trunk_job = q.int64(0);
+  nlohmann::json raw = nlohmann::json::parse(q.text(2), nullptr, false);
+  std::filesystem::path dir = q.text(3);
+  if (!raw.is_object() || !raw.contains("checkpoints") || !raw["checkpoints"].is_array())
+    return scratch;
+  // The checkpoint with the largest phi below the target (its phi is the state's actual phi,
+  // at or just above the mark), whose file is still there.
+  const nlohmann::json* best = nullptr;
+  for (const auto& c : raw["checkpoints"]) {
+    if (!c.is_object() || !c.contains("phi") || !c["phi"].is_number() || !c.contains("path") ||
+        !c["path"].is_string())
+      continue;
+    double cphi = c["phi"].get<double>();
+    if (cphi >= phi) continue;
+    if (best && (*best)["phi"].get<double>() >= cphi) continue;
+    best = &c;
+  }
+  if (!best) return scratch;
+  std::filesystem::path file = (*best)["path"].get<std::string>();
+  if (file.is_relative()) file = dir / file;
+  file = std::filesystem::absolute(file).lexically_normal();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    spdlog::warn("bisection {}: trunk checkpoint {} is missing; phi {} compresses from scratch",
+                 row.label, file.string(), phi);
+    store.event("bisection.branch_missing",
+                {{"phi", phi}, {"trunk_job", trunk_job}, {"path", file.string()}},
+                {.study = ctx_.study_id, .bisection = row.id});
+    return scratch;
+  }
+  set_dotted(scratch, "protocol.start",
+             nlohmann::json{{"kind", "checkpoint"}, {"path", file.string()}});
+  if (branch)
+    *branch = {{"phi", phi},
+               {"trunk_job", trunk_job},
+               {"checkpoint_phi", (*best)["phi"]},
+               {"checkpoint_step", best->value("step", nlohmann::json())},
+               {"path", file.string()}};
+  return canonicalize(scratch);
+}
+
 void BisectionController::add_round(Store& store, const Row& row, std::int64_t stage_id, int round,
                                     const std::vector<double>& phis) {
   for (double phi : phis) {
-    auto job = store.ensure_job(job_at_phi(row.history_spec, phi), kPriorityProbe, stage_id,
+    nlohmann::json branch;
+    auto job = store.ensure_job(probe_spec(store, row, phi, &branch), kPriorityProbe, stage_id,
                                 row.history_id, "probe");
+    if (!branch.is_null())
+      store.event("bisection.branch", branch,
+                  {.study = ctx_.study_id, .job = job.id, .bisection = row.id});
     Statement(store.db(),
               "INSERT OR IGNORE INTO bisection_probes(bisection_id, round, phi, job_id)"
               " VALUES (?, ?, ?, ?)")
@@ -112,6 +197,9 @@ void BisectionController::start(Store& store, std::int64_t stage_id) {
                  {"hi", params_.hi},
                  {"tolerance", params_.tolerance}},
                 {.study = ctx_.study_id, .bisection = row.id});
+    // Without verify_bracket no probe of the first round sits at hi: the trunk runs beside it.
+    if (stage_.bisection.branching && !params_.verify_bracket)
+      store.ensure_job(trunk_spec(row), kPriorityProbe, stage_id, row.history_id, "probe");
     add_round(store, row, stage_id, out.state.round, out.next_round);
   }
   store.set_stage_status(stage_id, "active");
@@ -124,15 +212,45 @@ bool BisectionController::advance(Store& store, Row& row, std::int64_t stage_id)
     std::optional<std::int64_t> jammed;
     std::string state;
     int round;
+    std::string spec;
   };
+  if (stage_.bisection.branching) {
+    // The next round branches from the trunk: wait for it (it is the hi probe of the first
+    // round with verify_bracket, otherwise a job of its own).
+    std::string st = store.job_state_by_hash(canonical_hash(trunk_spec(row)));
+    if (st == "pending" || st == "running") return false;
+  }
   std::vector<P> probes;
   Statement q(store.db(),
-              "SELECT p.phi, p.job_id, p.jammed, j.state, p.round FROM bisection_probes p"
+              "SELECT p.phi, p.job_id, p.jammed, j.state, p.round, j.spec FROM bisection_probes p"
               " JOIN jobs j ON j.id=p.job_id WHERE p.bisection_id=? ORDER BY p.round, p.phi");
   q.bind(1, row.id);
   while (q.step())
-    probes.push_back(
-        {q.real(0), q.int64(1), q.opt_int64(2), q.text(3), static_cast<int>(q.int64(4))});
+    probes.push_back({q.real(0), q.int64(1), q.opt_int64(2), q.text(3),
+                      static_cast<int>(q.int64(4)), q.text(5)});
+  // A branched probe that failed (its checkpoint vanished before it ran, or it crashed) is
+  // replaced by the same phi compressed from scratch: a missing trunk never fails the study.
+  bool replaced = false;
+  for (auto& p : probes) {
+    if (p.round != row.state.round || p.state != "failed") continue;
+    if (!is_branched(nlohmann::json::parse(p.spec))) continue;
+    auto job = store.ensure_job(job_at_phi(row.history_spec, p.phi), kPriorityProbe, stage_id,
+                                row.history_id, "probe");
+    if (job.id == p.job) continue;
+    Statement(store.db(),
+              "UPDATE bisection_probes SET job_id=? WHERE bisection_id=? AND round=? AND phi=?")
+        .bind(1, job.id)
+        .bind(2, row.id)
+        .bind(3, p.round)
+        .bind(4, p.phi)
+        .run();
+    store.event("bisection.branch_fallback", {{"phi", p.phi}, {"failed_job", p.job}},
+                {.study = ctx_.study_id, .job = job.id, .bisection = row.id});
+    spdlog::warn("bisection {}: branched probe at phi {} failed; compressing it from scratch",
+                 row.label, p.phi);
+    replaced = true;
+  }
+  if (replaced) return advance(store, row, stage_id);  // the replacements may be done already
 
   std::vector<Probe> round, earlier;
   for (auto& p : probes) {

@@ -5,9 +5,13 @@
 namespace jamlab::orch {
 
 // One bisection per history. The rounds live in bisection_probes; a round is applied (by the
-// pure apply_round) once all its jobs have ended. Issue 5's branching from checkpoints fits
-// here: a round's probes can become jobs with protocol.start = {kind: checkpoint, path} taken
-// from a lower jammed-free probe's checkpoints, without changing the bracket logic.
+// pure apply_round) once all its jobs have ended. With branching, a round's probes become jobs
+// with protocol.start = {kind: checkpoint, path} taken from the history's trunk (the probe at
+// hi, which writes compression checkpoints), without changing the bracket logic.
+
+// Checkpoints the trunk writes, evenly spaced in [lo, hi).
+inline constexpr int kBranchMarks = 32;
+std::vector<double> branch_marks(double lo, double hi);
 class BisectionController : public StageController {
  public:
   BisectionController(const StudyContext& ctx, const Stage& stage);
@@ -28,6 +32,13 @@ class BisectionController : public StageController {
   void add_round(Store& store, const Row& row, std::int64_t stage_id, int round,
                  const std::vector<double>& phis);
   void save(Store& store, const Row& row);
+  // Branching (study field "branching", on by default): the trunk is the job at hi that
+  // writes checkpoints at kBranchMarks phis in [lo, hi); probe_spec turns a phi into the
+  // trunk itself, a job starting from the trunk's checkpoint just below phi, or (no trunk
+  // result yet, or its checkpoint file is gone) a job compressing from scratch.
+  nlohmann::json trunk_spec(const Row& row) const;
+  nlohmann::json probe_spec(Store& store, const Row& row, double phi,
+                            nlohmann::json* branch) const;
   std::vector<Row> load(Store& store, std::int64_t stage_id, bool running_only);
 
   const StudyContext& ctx_;

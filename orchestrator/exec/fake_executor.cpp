@@ -31,6 +31,8 @@ std::vector<Completion> FakeExecutor::wait(std::chrono::milliseconds) {
       finished = true;
     } else if (!run.outcome.never_ends && run.age >= run.outcome.ticks) {
       std::filesystem::create_directories(run.work_dir);
+      for (const auto& [name, content] : run.outcome.files)
+        write_file_atomically(run.work_dir / name, content);
       if (run.outcome.result)
         write_file_atomically(run.work_dir / "result.json", run.outcome.result->dump(2));
       else if (!run.outcome.raw_result.empty())

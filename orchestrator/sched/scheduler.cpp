@@ -142,6 +142,23 @@ bool Scheduler::launch_next() {
     Transaction tx(db_);
     job = store_.next_pending(ctx_.study_id);
     if (!job) return false;
+    // A job branching from a checkpoint that is gone (a trunk's directory cleaned up) would
+    // fail with bad input: fail it here, and the bisection replaces it with a job from scratch.
+    if (auto kind = get_dotted(job->spec, "protocol.start.kind");
+        kind && kind->is_string() && kind->get<std::string>() == "checkpoint") {
+      auto path = get_dotted(job->spec, "protocol.start.path");
+      std::error_code ec;
+      if (path && path->is_string() &&
+          std::filesystem::path(path->get<std::string>()).is_absolute() &&
+          !std::filesystem::is_regular_file(path->get<std::string>(), ec)) {
+        spdlog::warn("job {}: start checkpoint {} is missing", job->hash.substr(0, 12),
+                     path->get<std::string>());
+        store_.job_failed(job->id, "checkpoint_missing", path->get<std::string>());
+        reconcile_all();
+        tx.commit();
+        return true;
+      }
+    }
     dir = opt_.runs_dir / job->hash.substr(0, 16) / fmt::format("attempt-{}", job->attempts + 1);
     attempt_id = store_.start_attempt(*job, executor_.name(), dir.string());
     tx.commit();
@@ -181,7 +198,12 @@ void Scheduler::handle(const Completion& c) {
 RunSummary Scheduler::summary() {
   RunSummary s;
   Statement q(db_,
-              "SELECT COUNT(*), SUM(j.state='done'), SUM(j.state='failed') FROM jobs j WHERE EXISTS"
+              "SELECT COUNT(*), SUM(j.state='done'), SUM(j.state='failed' AND NOT ("
+              // A failed branched probe that the bisection replaced by a job from scratch.
+              " json_extract(j.spec, '$.protocol.start.kind')='checkpoint' AND EXISTS"
+              " (SELECT 1 FROM job_uses v WHERE v.job_id=j.id AND v.role='probe') AND NOT EXISTS"
+              " (SELECT 1 FROM bisection_probes p WHERE p.job_id=j.id)))"
+              " FROM jobs j WHERE EXISTS"
               " (SELECT 1 FROM job_uses u JOIN stages s ON s.id=u.stage_id WHERE u.job_id=j.id AND"
               " s.study_id=?)");
   q.bind(1, ctx_.study_id);

@@ -52,6 +52,12 @@ std::string Store::job_state(std::int64_t job_id) {
   return q.text(0);
 }
 
+std::string Store::job_state_by_hash(const std::string& hash) {
+  Statement q(db_, "SELECT state FROM jobs WHERE hash=?");
+  q.bind(1, hash);
+  return q.step() ? q.text(0) : std::string();
+}
+
 std::optional<PendingJob> Store::next_pending(std::int64_t study_id) {
   Statement q(db_,
               "SELECT j.id, j.hash, j.spec, j.attempts FROM jobs j WHERE j.state='pending' AND "

@@ -90,6 +90,8 @@ class Store {
   JobRef ensure_job(const nlohmann::json& spec, int priority, std::int64_t stage_id,
                     std::optional<std::int64_t> history_id, const std::string& role);
   std::string job_state(std::int64_t job_id);
+  // "" when no job has this hash.
+  std::string job_state_by_hash(const std::string& hash);
   std::optional<PendingJob> next_pending(std::int64_t study_id);
   std::int64_t start_attempt(const PendingJob& job, const std::string& executor,
                              const std::string& work_dir);

@@ -29,6 +29,10 @@ struct BisectionStage {
   int max_probes = 20;
   int probes_per_round = 1;
   bool verify_bracket = true;  // probe lo and hi first instead of trusting them
+  // Run each history's compression once: a trunk job compresses to hi writing checkpoints
+  // (kBranchMarks of them, evenly spaced in [lo, hi)), and later probes start from the
+  // checkpoint just below their phi (docs/orchestrator.md, Branching).
+  bool branching = true;
   JammedCriterion jammed;
 };
 

@@ -243,7 +243,7 @@ Study parse_study(const json& j) {
       } else if (stage.kind == "bisection") {
         c.keys(st, p,
                {"name", "kind", "axes", "cases", "lo", "hi", "tolerance", "max_probes",
-                "probes_per_round", "verify_bracket", "jammed"});
+                "probes_per_round", "verify_bracket", "branching", "jammed"});
         stage.combinations = combinations(c, st, p, any);
         for (const auto& combo : stage.combinations)
           if (combo.contains("protocol.phi")) {
@@ -273,6 +273,12 @@ Study parse_study(const json& j) {
             c.fail(p + ".verify_bracket", st["verify_bracket"], "expected true or false");
           else
             b.verify_bracket = st["verify_bracket"].get<bool>();
+        }
+        if (st.contains("branching")) {
+          if (!st["branching"].is_boolean())
+            c.fail(p + ".branching", st["branching"], "expected true or false");
+          else
+            b.branching = st["branching"].get<bool>();
         }
         if (b.verify_bracket && b.max_probes < 2)
           c.fail(p + ".max_probes", st.value("max_probes", json()),

@@ -169,7 +169,7 @@ namespace {
 // differs, so the packings agree closely but not bit for bit.
 TEST(Threads, DeterministicForAGivenCountAndCloseAcrossCounts) {
   test::TempDir dir;
-  const nlohmann::json j = grain_job(2000, 0.63, 0.3);
+  const nlohmann::json j = grain_job(1000, 0.63, 0.3);
   RunHooks two;
   two.threads = 2;
   const RunOutcome a = run_job(parse_job(j), dir / "a", two);

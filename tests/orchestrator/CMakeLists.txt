@@ -3,7 +3,7 @@ jamlab_add_test(orch_unit_tests LABEL orchestrator
           test_fit.cpp test_verdict.cpp
   LIBS jamlab_orch TIMEOUT 120)
 jamlab_add_test(orch_scheduler_tests LABEL orchestrator
-  SOURCES test_scheduler.cpp
+  SOURCES test_scheduler.cpp test_branching.cpp
   LIBS jamlab_orch TIMEOUT 120)
 jamlab_add_test(orch_local_executor_tests LABEL orchestrator
   SOURCES test_local_executor.cpp

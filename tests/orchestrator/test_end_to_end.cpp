@@ -2,6 +2,7 @@
 // the middle and restarted, must end where an uninterrupted run ends. The CLI tests that need
 // no worker run always.
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
@@ -129,9 +130,12 @@ std::string fingerprint(const fs::path& file) {
       out += "\n";
     }
   };
+  // Branched probes name their trunk's checkpoint by absolute path (which differs between
+  // databases and attempt numbers): jobs are compared by their spec without it.
   dump(
-      "SELECT j.hash, j.state, r.status, r.classification, r.phi, r.pressure, r.z, r.steps"
-      " FROM jobs j LEFT JOIN results r ON r.job_id=j.id ORDER BY j.hash");
+      "SELECT json_remove(j.spec, '$.protocol.start.path') AS s, j.state, r.status,"
+      " r.classification, r.phi, r.pressure, r.z, r.steps"
+      " FROM jobs j LEFT JOIN results r ON r.job_id=j.id ORDER BY s");
   dump(
       "SELECT h.hash, b.status, b.lo, b.hi, b.phi_c, b.probes, b.anomalies FROM bisections b"
       " JOIN histories h ON h.id=b.history_id ORDER BY h.hash");
@@ -200,6 +204,97 @@ TEST(EndToEnd, KilledAndResumedEqualsUninterrupted) {
   EXPECT_NE(phi_c.text(0), "running");
   EXPECT_EQ(run({jamlab(), "report", "--db", b.string()}, dir / "report"), 0);
   EXPECT_NE(slurp(dir / "report").find("Emulsion"), std::string::npos) << slurp(dir / "report");
+}
+
+// Bisection by branching against the same bisection with "branching": false, with the real
+// worker on about 100 droplets: the same bracket and phi_c, per-probe pressure and Z equal to
+// the last bit, and fewer simulated steps in all.
+const char* kBranchStudy = R"({
+  "name": "branch", "seed": 5,
+  "base": {"scene": {"n": 100, "force_law": "emulsion_nonlinear", "material": "silicone_droplets",
+                     "friction": 0},
+           "protocol": {"rate": 0.015}},
+  "execution": {"threads_per_worker": 1, "max_attempts": 2, "timeout_s": 600},
+  "stages": [
+    {"name": "phi_c", "kind": "bisection", "lo": 0.58, "hi": 0.70, "tolerance": 0.004,
+     "max_probes": 7, "jammed": {"pressure_above": 1.0}BRANCHING}
+  ]})";
+
+struct ProbeRow {
+  int round;
+  double phi, pressure, z;
+  std::int64_t jammed, steps;
+  bool branched;
+};
+
+std::vector<ProbeRow> probe_rows(Db& db) {
+  std::vector<ProbeRow> out;
+  Statement q(db,
+              "SELECT p.round, p.phi, r.pressure, r.z, p.jammed, r.steps,"
+              " json_extract(j.spec, '$.protocol.start.kind') IS 'checkpoint'"
+              " FROM bisection_probes p JOIN jobs j ON j.id=p.job_id"
+              " JOIN results r ON r.job_id=p.job_id ORDER BY p.round, p.phi");
+  while (q.step())
+    out.push_back({static_cast<int>(q.int64(0)), q.real(1), q.real(2), q.real(3), q.int64(4),
+                   q.int64(5), q.int64(6) != 0});
+  return out;
+}
+
+TEST(EndToEnd, BranchingBisectionEqualsUnbranchedWithFewerSteps) {
+  fs::path worker = bin_dir() / "jamlab-worker";
+  if (!fs::exists(worker))
+    GTEST_SKIP() << worker << " does not exist (build target jamlab-worker)";
+  TempDir dir;
+  auto write = [&](const std::string& name, const std::string& branching) {
+    std::string text = kBranchStudy;
+    text.replace(text.find("BRANCHING"), 9, branching);
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  std::string on = write("on.json", ""), off = write("off.json", R"(, "branching": false)");
+  ASSERT_EQ(run({jamlab(), "run", on, "--db", (dir / "on.db").string(), "--jobs", "2"},
+                dir / "on.log"),
+            0)
+      << slurp(dir / "on.log");
+  ASSERT_EQ(run({jamlab(), "run", off, "--db", (dir / "off.db").string(), "--jobs", "2"},
+                dir / "off.log"),
+            0)
+      << slurp(dir / "off.log");
+  Db a(dir / "on.db"), b(dir / "off.db");
+  auto bracket = [](Db& db) {
+    Statement q(db, "SELECT status, lo, hi, phi_c, probes FROM bisections");
+    EXPECT_TRUE(q.step());
+    return std::make_tuple(q.text(0), q.real(1), q.real(2), q.real(3), q.int64(4));
+  };
+  EXPECT_EQ(bracket(a), bracket(b));
+  auto pa = probe_rows(a), pb = probe_rows(b);
+  ASSERT_EQ(pa.size(), pb.size());
+  ASSERT_GE(pa.size(), 4u);
+  int branched = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    EXPECT_EQ(pa[i].round, pb[i].round);
+    EXPECT_EQ(pa[i].phi, pb[i].phi);
+    EXPECT_EQ(pa[i].pressure, pb[i].pressure) << "phi " << pa[i].phi;  // bit-identical
+    EXPECT_EQ(pa[i].z, pb[i].z) << "phi " << pa[i].phi;
+    EXPECT_EQ(pa[i].jammed, pb[i].jammed);
+    EXPECT_FALSE(pb[i].branched);
+    if (pa[i].branched) {
+      ++branched;
+      EXPECT_LT(pa[i].steps, pb[i].steps) << "phi " << pa[i].phi;
+    }
+  }
+  EXPECT_EQ(branched, static_cast<int>(pa.size()) - 2);  // all but lo and hi
+  auto total_steps = [](Db& db) {
+    Statement q(db, "SELECT SUM(steps) FROM results");
+    q.step();
+    return q.int64(0);
+  };
+  EXPECT_LT(total_steps(a), total_steps(b));
+  // jamlab status reports the cost of each bisection.
+  EXPECT_EQ(run({jamlab(), "status", "--db", (dir / "on.db").string()}, dir / "status"), 0);
+  EXPECT_NE(slurp(dir / "status").find(fmt::format("cost: {} steps", total_steps(a))),
+            std::string::npos)
+      << slurp(dir / "status");
 }
 
 }  // namespace
