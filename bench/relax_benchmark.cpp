@@ -91,6 +91,7 @@ void register_all() {
 }  // namespace jamlab::bench
 
 int main(int argc, char** argv) {
+  setenv("OMP_WAIT_POLICY", "passive", 0);  // as jamlab-worker does
   spdlog::set_level(spdlog::level::warn);
   jamlab::bench::register_all();
   benchmark::Initialize(&argc, argv);
