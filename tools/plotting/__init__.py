@@ -1,0 +1,1 @@
+"""Figures of a jamlab study database (tools/plot)."""

@@ -1,0 +1,72 @@
+"""Force distributions P(f) scaled by the mean, with the exponential-tail fit (paper Figs. 5, 6)."""
+import numpy as np
+
+from .common import centres, fmt_pressure, history_colour, panels, plt, pressure_colours, spread
+from .data import distribution
+
+KINDS = {"normal": "f_n", "tangential": "f_t"}
+
+
+def tail_law(f, lam, a):
+    """P(f) = a f^lambda exp(-(1 + lambda) f), f in units of the mean."""
+    return a * f ** lam * np.exp(-(1.0 + lam) * f)
+
+
+def _curves(db, history, kind):
+    curves = []
+    for p in history.jammed():
+        d = distribution(db, p.job_id, f"forces.{kind}.linear")
+        if d is None:
+            continue
+        lam = p.measurements.get(f"forces.{kind}.fit.lambda")
+        a = p.measurements.get(f"forces.{kind}.fit.a")
+        curves.append((p, d, lam, a))
+    return spread(curves, key=lambda c: c[0].pressure)
+
+
+def plot_forces(out, db, histories):
+    for kind, sym in KINDS.items():
+        cases = [(h, c) for h in histories for c in [_curves(db, h, kind)] if c]
+        name = f"force_{kind}"
+        if not cases:
+            out.skip(name, f"no forces.{kind} distributions (frictionless only?)" if kind ==
+                     "tangential" else "no force distributions")
+            continue
+        fig, axes = panels(len(cases))
+        for ax, (h, curves) in zip(axes, cases):
+            colours = pressure_colours([c[0].pressure for c in curves])
+            for (p, (edges, values, _), lam, a), col in zip(curves, colours):
+                x, y = centres(edges), np.asarray(values, dtype=float)
+                keep = y > 0
+                text = fmt_pressure(p.pressure)
+                if lam is not None:
+                    text += f", lambda = {lam:.2f}"
+                ax.semilogy(x[keep], y[keep], "o", ms=3, color=col, label=text)
+                if lam is not None and a is not None:
+                    f = np.linspace(max(x[0], 1e-3), x[-1], 200)
+                    ax.semilogy(f, tail_law(f, lam, a), "-", lw=1, color=col)
+            ax.set_xlabel(f"{sym} / <{sym}>")
+            ax.set_ylabel(f"P({sym})")
+            ax.set_title(f"{h.label} (lines: a f^lambda exp(-(1+lambda) f))", fontsize=8)
+            ax.legend(fontsize=6)
+        out.save(fig, name)
+
+
+def plot_participation(out, histories):
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    drawn = False
+    for i, h in enumerate(histories):
+        pts = [(p.pressure, p.measurements.get("participation.gamma")) for p in h.jammed()]
+        pts = sorted((x, g) for x, g in pts if g is not None and x > 0)
+        if pts:
+            drawn = True
+            x, g = zip(*pts)
+            ax.semilogx(x, g, "o-", color=history_colour(i), label=h.label)
+    if not drawn:
+        plt.close(fig)
+        out.skip("gamma_pressure", "no participation.gamma measurements")
+        return
+    ax.set_xlabel("pressure [Pa]")
+    ax.set_ylabel("Gamma (participation number)")
+    ax.legend(fontsize=7)
+    out.save(fig, "gamma_pressure")
