@@ -19,7 +19,10 @@ void StabilityGuard::check(const StepReport& r, long long step) const {
   if (r.tally.max_overlap_ratio > max_ratio_) {
     msg << "overlap xi/R = " << r.tally.max_overlap_ratio << " at step " << step
         << " exceeds protocol.max_overlap_ratio = " << max_ratio_ << ", outside the validity of "
-        << law_ << advice;
+        << law_
+        << "; if the compression itself drives the overlap (the same phi at any time step), "
+           "lower protocol.rate or raise protocol.max_overlap_ratio, else reduce "
+           "protocol.dt_fraction (or protocol.dt)";
     throw UnstableError(step, msg.str());
   }
   const double travel = std::sqrt(r.max_speed2) * dt_ / min_radius_;
