@@ -18,13 +18,8 @@ std::string csv_field(const std::string& s) {
 }  // namespace
 
 int export_command(const std::filesystem::path& file, const std::string& table) {
-  std::unique_ptr<Db> db;
-  try {
-    db = open_database(file, true);
-  } catch (const DbError& e) {
-    spdlog::error("{}", e.what());
-    return kExitError;
-  }
+  std::unique_ptr<Db> db = open_existing_or_log(file);
+  if (!db) return kExitError;
   // The name goes into SQL text, so it must be one the database itself lists.
   Statement known(*db, "SELECT name FROM sqlite_master WHERE type IN ('table', 'view') AND name=?");
   known.bind(1, table);

@@ -10,4 +10,8 @@ namespace jamlab::orch {
 // empty file behind a typo.
 std::unique_ptr<Db> open_database(const std::filesystem::path& file, bool must_exist);
 
+// For the read-only commands: the existing database, or null after logging why it could not
+// be opened (the command then exits with kExitError).
+std::unique_ptr<Db> open_existing_or_log(const std::filesystem::path& file);
+
 }  // namespace jamlab::orch

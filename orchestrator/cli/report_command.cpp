@@ -24,13 +24,8 @@ std::string paper(double v, int prec) {
 }  // namespace
 
 int report_command(const std::filesystem::path& file) {
-  std::unique_ptr<Db> db;
-  try {
-    db = open_database(file, true);
-  } catch (const DbError& e) {
-    spdlog::error("{}", e.what());
-    return kExitError;
-  }
+  std::unique_ptr<Db> db = open_existing_or_log(file);
+  if (!db) return kExitError;
   Statement q(
       *db,
       "SELECT v.study, v.label, v.system, v.rate, v.phi_c, v.phi_c_width, v.z_c, v.z_c_se,"

@@ -12,13 +12,8 @@
 namespace jamlab::orch {
 
 int status_command(const std::filesystem::path& file) {
-  std::unique_ptr<Db> db;
-  try {
-    db = open_database(file, true);
-  } catch (const DbError& e) {
-    spdlog::error("{}", e.what());
-    return kExitError;
-  }
+  std::unique_ptr<Db> db = open_existing_or_log(file);
+  if (!db) return kExitError;
   Db& d = *db;
   Statement studies(d, "SELECT id, name, version, created_at FROM studies ORDER BY id");
   while (studies.step()) {
@@ -39,29 +34,30 @@ int status_command(const std::filesystem::path& file) {
                                st.text(1), st.text(2), st.opt_int64(3).value_or(0),
                                st.opt_int64(4).value_or(0), st.opt_int64(5).value_or(0),
                                st.opt_int64(6).value_or(0));
-    Statement b(d,
-                "SELECT v.label, v.status, v.lo, v.hi, v.probes, v.max_probes, v.phi_c, v.anomalies,"
-                " v.message,"
-                // The cost of the bisection: over every job its stage asked for on this
-                // history (probes, the trunk, replaced branches; not the scaling packings),
-                // the simulated steps (and compression steps), the worker wall times summed,
-                // and the span from the first attempt's start to the last one's end.
-                " (SELECT SUM(r.steps) FROM job_uses u JOIN results r ON r.job_id=u.job_id"
-                "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id),"
-                " (SELECT SUM(r.compression_steps) FROM job_uses u JOIN results r"
-                "  ON r.job_id=u.job_id WHERE u.history_id=v.history_id"
-                "  AND u.stage_id=hs.stage_id),"
-                " (SELECT SUM(r.wall_time) FROM job_uses u JOIN results r ON r.job_id=u.job_id"
-                "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id),"
-                " (SELECT (julianday(MAX(a.ended_at)) - julianday(MIN(a.started_at))) * 86400.0"
-                "  FROM job_uses u JOIN attempts a ON a.job_id=u.job_id"
-                "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id),"
-                " (SELECT COUNT(*) FROM job_uses u JOIN jobs j ON j.id=u.job_id"
-                "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id"
-                "  AND json_extract(j.spec, '$.protocol.start.kind')='checkpoint')"
-                " FROM v_phi_c v JOIN studies s ON s.name=v.study AND s.version=v.version"
-                " JOIN histories hs ON hs.id=v.history_id"
-                " WHERE s.id=? ORDER BY v.history_id");
+    Statement b(
+        d,
+        "SELECT v.label, v.status, v.lo, v.hi, v.probes, v.max_probes, v.phi_c, v.anomalies,"
+        " v.message,"
+        // The cost of the bisection: over every job its stage asked for on this
+        // history (probes, the trunk, replaced branches; not the scaling packings),
+        // the simulated steps (and compression steps), the worker wall times summed,
+        // and the span from the first attempt's start to the last one's end.
+        " (SELECT SUM(r.steps) FROM job_uses u JOIN results r ON r.job_id=u.job_id"
+        "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id),"
+        " (SELECT SUM(r.compression_steps) FROM job_uses u JOIN results r"
+        "  ON r.job_id=u.job_id WHERE u.history_id=v.history_id"
+        "  AND u.stage_id=hs.stage_id),"
+        " (SELECT SUM(r.wall_time) FROM job_uses u JOIN results r ON r.job_id=u.job_id"
+        "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id),"
+        " (SELECT (julianday(MAX(a.ended_at)) - julianday(MIN(a.started_at))) * 86400.0"
+        "  FROM job_uses u JOIN attempts a ON a.job_id=u.job_id"
+        "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id),"
+        " (SELECT COUNT(*) FROM job_uses u JOIN jobs j ON j.id=u.job_id"
+        "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id"
+        "  AND json_extract(j.spec, '$.protocol.start.kind')='checkpoint')"
+        " FROM v_phi_c v JOIN studies s ON s.name=v.study AND s.version=v.version"
+        " JOIN histories hs ON hs.id=v.history_id"
+        " WHERE s.id=? ORDER BY v.history_id");
     b.bind(1, sid);
     bool header = false;
     while (b.step()) {
