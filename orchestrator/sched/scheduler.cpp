@@ -165,14 +165,7 @@ bool Scheduler::launch_next() {
   }
   // The attempt is recorded before anything starts: a crash from here on leaves a 'running'
   // attempt that the next start finds and resolves.
-  LaunchRequest r;
-  r.attempt_id = attempt_id;
-  r.job_hash = job->hash;
-  r.attempt_number = job->attempts + 1;
-  r.work_dir = dir;
-  r.job_file = dir / "job.json";
-  r.threads = study_.execution.threads_per_worker;
-  r.timeout_s = study_.execution.timeout_s;
+  const LaunchRequest r = launch_request(*job, attempt_id, dir);
   std::filesystem::create_directories(dir);
   write_file_atomically(r.job_file, job->spec.dump(2) + "\n");
   LaunchInfo info = executor_.launch(r);
@@ -237,6 +230,19 @@ void Scheduler::report_progress() {
                         eta_seconds());
 }
 
+LaunchRequest Scheduler::launch_request(const PendingJob& job, std::int64_t attempt_id,
+                                        const std::filesystem::path& dir) const {
+  LaunchRequest r;
+  r.attempt_id = attempt_id;
+  r.job_hash = job.hash;
+  r.attempt_number = job.attempts + 1;
+  r.work_dir = dir;
+  r.job_file = dir / "job.json";
+  r.threads = study_.execution.threads_per_worker;
+  r.timeout_s = study_.execution.timeout_s;
+  return r;
+}
+
 int Scheduler::plan() {
   // Everything below is rolled back: a dry run shows the first wave and leaves no trace.
   Transaction tx(db_);
@@ -250,14 +256,7 @@ int Scheduler::plan() {
     auto dir =
         opt_.runs_dir / job->hash.substr(0, 16) / fmt::format("attempt-{}", job->attempts + 1);
     std::int64_t id = store_.start_attempt(*job, executor_.name(), dir.string());
-    LaunchRequest r;
-    r.attempt_id = id;
-    r.job_hash = job->hash;
-    r.attempt_number = job->attempts + 1;
-    r.work_dir = dir;
-    r.job_file = dir / "job.json";
-    r.threads = study_.execution.threads_per_worker;
-    executor_.launch(r);
+    executor_.launch(launch_request(*job, id, dir));
     ++n;
   }
   return n;

@@ -56,6 +56,9 @@ class Scheduler {
   int plan();
 
  private:
+  // What the executor needs to start one attempt of `job` in `dir` (the run and the dry run).
+  LaunchRequest launch_request(const PendingJob& job, std::int64_t attempt_id,
+                               const std::filesystem::path& dir) const;
   void open_session();
   void register_study();
   void recover();
