@@ -2,6 +2,7 @@
 // Error kinds the worker tells apart by exit code (docs/worker-contract.md).
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace jamlab {
 
@@ -34,16 +35,20 @@ class InputError : public std::runtime_error {
   std::string field_;
 };
 
-// The integration became meaningless (NaN, overlap beyond the model's validity, runaway
-// kinetic energy); carries the step so the user can see where it failed.
+// The integration became meaningless; carries the step so the user can see where it failed,
+// and a cause code that a stability map can chart: "time_step" (omega_max dt >= 2, caught
+// before any garbage), "overlap" (xi / R beyond the model's validity), "runaway" (a particle
+// crossed a tenth of a radius in one step), "non_finite" (NaN or infinity).
 class UnstableError : public std::runtime_error {
  public:
-  UnstableError(long long step, const std::string& cause)
-      : std::runtime_error(cause), step_(step) {}
+  UnstableError(long long step, std::string cause, const std::string& message)
+      : std::runtime_error(message), step_(step), cause_(std::move(cause)) {}
   long long step() const { return step_; }
+  const std::string& cause() const { return cause_; }
 
  private:
   long long step_;
+  std::string cause_;
 };
 
 }  // namespace jamlab

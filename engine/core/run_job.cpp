@@ -114,6 +114,21 @@ void relax_with_fire(System& sys, VelocityVerlet<Law>& vv, const RelaxSpec& spec
       f.verdict == V::kUnjammed || pr < spec.pressure_floor ? "unjammed" : "jammed";
 }
 
+// A packing whose pressure held still but whose contact network is hypostatic is not jammed:
+// it is creeping towards zero pressure more slowly than the relaxation window can see (near
+// phi_c the slowest modes of damped MD, and FIRE's force criterion, are both fooled by this).
+void classify_by_rigidity(RunOutcome& out) {
+  out.rigidity = measure::count_rigidity(out.packing);
+  if (out.classification != "jammed" || out.rigidity.rigid()) return;
+  out.classification = "unjammed";
+  if (!out.message.empty()) out.message += "; ";
+  out.message += "hypostatic: " + std::to_string(out.rigidity.contacts) + " contacts between " +
+                 std::to_string(out.rigidity.particles) +
+                 " non-rattlers, a rigid packing needs at least " +
+                 std::to_string(out.rigidity.needed) + ", so the remaining pressure " +
+                 std::to_string(out.pressure) + " Pa is creep, not jamming";
+}
+
 template <class Law>
 RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_dir,
                     const RunHooks& hooks) {
@@ -208,6 +223,7 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
     out.status = "unstable";
     out.message = e.what();
     out.unstable_step = e.step();
+    out.unstable_cause = e.cause();
     out.classification.clear();
   }
   if (out.status != "unstable" && yielded()) {
@@ -227,6 +243,7 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
       thermo.write(sys, rep, out.pressure);  // the final state always has a row
     if (proto.checkpoint_end && out.status != "yielded") save("checkpoint-end.bin", out.phi);
     out.packing = snapshot(sys, law, scene.frictional() ? scene.friction : 0.0);
+    classify_by_rigidity(out);
     out.extras.step = sys.step;
     out.extras.time = sys.time;
     out.extras.omega.assign(p.size(), measure::Vec{0, 0, 0});

@@ -10,6 +10,7 @@
 #include "core/job.hpp"
 #include "measure/packing.hpp"
 #include "measure/packing_io.hpp"
+#include "measure/rigidity.hpp"
 
 namespace jamlab {
 
@@ -24,6 +25,7 @@ struct RunOutcome {
   std::string message;
   std::string classification;  // jammed | unjammed | "" (run protocol, unstable)
   long long steps = 0, compression_steps = 0, relax_steps = 0, unstable_step = -1;
+  std::string unstable_cause;  // UnstableError::cause() when status is unstable
   long long list_builds = 0;
   double wall_time = 0;      // [s]
   double dt = 0, t_ref = 0;  // time step and reference time [s]
@@ -35,8 +37,9 @@ struct RunOutcome {
   double omega_dt_end = 0;      // omega dt of the stiffest contact at the final max overlap
   StepReport last;
   std::vector<CheckpointInfo> checkpoints;
-  measure::Packing packing;      // final packing (empty when unstable)
-  measure::ExtxyzExtras extras;  // step, time, angular velocities and forces for final.extxyz
+  measure::Packing packing;         // final packing (empty when unstable)
+  measure::RigidityCount rigidity;  // Maxwell count of the final packing
+  measure::ExtxyzExtras extras;     // step, time, angular velocities and forces for final.extxyz
 };
 
 struct RunHooks {

@@ -16,6 +16,7 @@ add_library(jamlab_measure STATIC
   participation.cpp
   plasticity.cpp
   radial_distribution.cpp
+  rigidity.cpp
   stress.cpp
 )
 target_include_directories(jamlab_measure PUBLIC ${PROJECT_SOURCE_DIR}/engine)

@@ -41,6 +41,7 @@ nlohmann::json result_json(const JobSpec& job, const RunOutcome& out,
     r["checkpoints"].push_back({{"phi", c.phi}, {"step", c.step}, {"path", c.path}});
   if (out.status == "unstable") {
     r["unstable_step"] = out.unstable_step;
+    r["unstable_cause"] = out.unstable_cause;
     return r;  // nothing from a blown-up run is reported as a result
   }
   const double volume = out.edge * out.edge * out.edge;
@@ -53,6 +54,10 @@ nlohmann::json result_json(const JobSpec& job, const RunOutcome& out,
   r["max_overlap_ratio"] = out.last.tally.max_overlap_ratio;
   r["omega_dt"] = out.omega_dt_end;
   r["potential_energy"] = out.potential_energy;
+  r["rigidity"] = {{"particles", out.rigidity.particles},
+                   {"contacts", out.rigidity.contacts},
+                   {"needed", out.rigidity.needed},
+                   {"rigid", out.rigidity.rigid()}};
   (void)volume;
   // Scalars the orchestrator stores as columns, taken from the measurements so that the two
   // can never disagree.

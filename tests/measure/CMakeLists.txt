@@ -7,6 +7,7 @@ jamlab_add_test(measure_tests LABEL unit
     packing_io_test.cpp
     participation_plasticity_test.cpp
     radial_distribution_test.cpp
+    rigidity_test.cpp
     settings_test.cpp
     stress_test.cpp
   LIBS jamlab_measure)
