@@ -15,6 +15,7 @@ jamlab_add_test(engine_physics_tests LABEL physics
   SOURCES
     energy_conservation_test.cpp
     run_job_test.cpp
+    verlet_stability_test.cpp
     worker_cli_test.cpp
   LIBS jamlab_core)
 add_dependencies(engine_physics_tests jamlab-worker)

@@ -19,8 +19,9 @@ class Output:
         self.skipped = []
         os.makedirs(out_dir, exist_ok=True)
 
-    def save(self, fig, name):
-        fig.tight_layout()
+    def save(self, fig, name, rect=None):
+        """rect: the tight_layout box, to leave room for a figure legend or title."""
+        fig.tight_layout(rect=rect)
         for ext in FORMATS:
             path = os.path.join(self.dir, f"{name}.{ext}")
             fig.savefig(path, dpi=120)
