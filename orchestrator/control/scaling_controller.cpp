@@ -17,17 +17,18 @@ struct HistoryRow {
   nlohmann::json spec;
   std::string status;
   std::optional<double> phi_c;
+  double lo = 0, hi = 0;  // the final bracket: highest unjammed and lowest jammed probe
 };
 
 std::vector<HistoryRow> histories(Store& store, std::int64_t bisection_stage) {
   std::vector<HistoryRow> out;
   Statement q(store.db(),
-              "SELECT h.id, h.label, h.spec, b.status, b.phi_c FROM histories h"
+              "SELECT h.id, h.label, h.spec, b.status, b.phi_c, b.lo, b.hi FROM histories h"
               " JOIN bisections b ON b.history_id=h.id WHERE h.stage_id=? ORDER BY h.id");
   q.bind(1, bisection_stage);
   while (q.step())
-    out.push_back(
-        {q.int64(0), q.text(1), nlohmann::json::parse(q.text(2)), q.text(3), q.opt_real(4)});
+    out.push_back({q.int64(0), q.text(1), nlohmann::json::parse(q.text(2)), q.text(3),
+                   q.opt_real(4), q.real(5), q.real(6)});
   return out;
 }
 
@@ -66,21 +67,25 @@ void ScalingController::reconcile(Store& store) {
     }
     Statement has_fit(store.db(), "SELECT 1 FROM fits WHERE stage_id=? AND history_id=?");
     has_fit.bind(1, stage_id).bind(2, h.id);
-    if (!has_fit.step()) fit(store, stage_id, h.id, h.label, *h.phi_c);
+    if (!has_fit.step()) fit(store, stage_id, h.id, h.label, *h.phi_c, h.lo);
   }
   if (all_done) store.set_stage_status(stage_id, "done");
 }
 
 void ScalingController::fit(Store& store, std::int64_t stage_id, std::int64_t history_id,
-                            const std::string& label, double phi_c) {
+                            const std::string& label, double phi_c, double bracket_lo) {
   const Stage* bis = ctx_.study->stage(stage_.scaling.bisection);
   std::vector<ScalingPoint> pts;
   nlohmann::json used = nlohmann::json::array();
+  // Every jammed packing of the history above the bisection's phi_c: the scaling points and
+  // the bisection's own jammed probes, which are packings of the same compression. At
+  // N ~ 1e3 the six scaling points alone leave Z_c to single-packing noise (emulsion-small:
+  // Z_c 5.51 and 5.74 from them, 6.00 and 5.91 with the probes added).
   Statement q(store.db(),
-              "SELECT r.job_id, r.phi, r.pressure, r.z, r.classification FROM job_uses u"
-              " JOIN results r ON r.job_id=u.job_id WHERE u.stage_id=? AND u.history_id=?"
-              " AND r.status IN ('converged', 'not_converged') ORDER BY r.phi");
-  q.bind(1, stage_id).bind(2, history_id);
+              "SELECT DISTINCT r.job_id, r.phi, r.pressure, r.z, r.classification FROM job_uses u"
+              " JOIN results r ON r.job_id=u.job_id WHERE u.history_id=? AND r.phi > ?"
+              " AND r.status IN ('converged', 'not_converged') ORDER BY r.phi, r.job_id");
+  q.bind(1, history_id).bind(2, phi_c);
   while (q.step()) {
     auto cls = q.opt_text(4);
     auto p = q.opt_real(2);
@@ -97,7 +102,9 @@ void ScalingController::fit(Store& store, std::int64_t stage_id, std::int64_t hi
       f.message = fmt::format("{} jammed packings, min_points is {}", pts.size(),
                               stage_.scaling.min_points);
     } else {
-      f = fit_scaling(pts, fixed ? std::optional<double>(phi_c) : std::nullopt, phi_c);
+      // phi_c cannot lie below a probe that relaxed unjammed: a free optimum there is a
+      // finite-size wobble of the fit.
+      f = fixed ? fit_scaling(pts, phi_c, phi_c) : fit_scaling_above(pts, bracket_lo, phi_c);
       status = f.ok ? "ok" : "failed";
     }
     auto opt = [&](double v) { return status == "ok" ? std::optional<double>(v) : std::nullopt; };

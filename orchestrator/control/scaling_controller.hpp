@@ -13,7 +13,7 @@ class ScalingController : public StageController {
 
  private:
   void fit(Store& store, std::int64_t stage_id, std::int64_t history_id, const std::string& label,
-           double phi_c);
+           double phi_c, double bracket_lo);
   const StudyContext& ctx_;
   const Stage& stage_;
 };

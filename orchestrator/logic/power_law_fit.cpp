@@ -154,4 +154,18 @@ ScalingFit fit_scaling(const std::vector<ScalingPoint>& points, std::optional<do
   return r;
 }
 
+ScalingFit fit_scaling_above(const std::vector<ScalingPoint>& points, double lower_bound,
+                             double phi_c_guess) {
+  ScalingFit f = fit_scaling(points, std::nullopt, phi_c_guess);
+  if (!f.ok || f.phi_c >= lower_bound) return f;
+  const double unconstrained = f.phi_c;
+  f = fit_scaling(points, lower_bound, lower_bound);
+  if (f.ok)
+    f.message = fmt::format(
+        "phi_c held at the highest unjammed probe {:.6f} (unconstrained optimum {:.6f} lies "
+        "below it)",
+        lower_bound, unconstrained);
+  return f;
+}
+
 }  // namespace jamlab::orch

@@ -31,4 +31,10 @@ struct ScalingFit {
 ScalingFit fit_scaling(const std::vector<ScalingPoint>& points, std::optional<double> fixed_phi_c,
                        double phi_c_guess);
 
+// phi_c free but not below `lower_bound` (the highest probe that relaxed unjammed): when the
+// free optimum lies below it, the constrained optimum is on the bound, and the fit is redone
+// with phi_c held there (phi_c_se 0, `message` says so).
+ScalingFit fit_scaling_above(const std::vector<ScalingPoint>& points, double lower_bound,
+                             double phi_c_guess);
+
 }  // namespace jamlab::orch

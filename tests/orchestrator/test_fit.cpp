@@ -106,5 +106,23 @@ TEST(PowerLawFit, StartsBelowTheDataWhenTheGuessIsAbove) {
   EXPECT_NEAR(f.phi_c, t.phi_c, 1e-5);
 }
 
+// Data whose phi_c (0.645) lies below the bound: the fit is held at the bound and says so;
+// with the bound below the truth it is the plain free fit.
+TEST(PowerLawFit, PhiCIsNeverBelowTheHighestUnjammedProbe) {
+  Truth t;
+  const auto pts = synthetic(t, 0.01, 0.01, 3);
+  const ScalingFit held = fit_scaling_above(pts, 0.6452, 0.646);
+  ASSERT_TRUE(held.ok) << held.message;
+  EXPECT_EQ(held.phi_c, 0.6452);
+  EXPECT_EQ(held.phi_c_se, 0);
+  EXPECT_NE(held.message.find("held at the highest unjammed probe"), std::string::npos);
+  const ScalingFit free = fit_scaling_above(pts, 0.64, 0.646);
+  const ScalingFit plain = fit_scaling(pts, std::nullopt, 0.646);
+  ASSERT_TRUE(free.ok && plain.ok);
+  EXPECT_EQ(free.phi_c, plain.phi_c);
+  EXPECT_TRUE(free.message.empty());
+  EXPECT_LT(free.phi_c, 0.6452);  // so the first case really was constrained
+}
+
 }  // namespace
 }  // namespace jamlab::orch
