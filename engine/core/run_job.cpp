@@ -148,9 +148,11 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
   const std::string law_name = Law::kName;
   spdlog::info(
       "{}: N = {}, phi = {:.6f}, dt = {:.4g} s = {:.4g} t_ref (t_ref = {:.4g} s); "
-      "omega dt = {:.3g} at xi = 0.01 R (Verlet limit 2, margin {:.1f}x)",
+      "omega dt = {:.3g} at xi = 0.01 R (Verlet limit 2, margin {:.1f}x); rate {:.4g} m/s = "
+      "{:.3g} (2R / t_ref)",
       law_name, p.size(), sys.phi(), out.dt, out.dt / out.t_ref, out.t_ref,
-      omega_dt(scene, out.dt, 0.01), 2 / omega_dt(scene, out.dt, 0.01));
+      omega_dt(scene, out.dt, 0.01), 2 / omega_dt(scene, out.dt, 0.01), proto.rate,
+      proto.rate * out.t_ref / (2 * scene.radius));
   VelocityVerlet<Law> vv(law, out.dt, scene.damping, scene.rotational_damping, hooks.threads);
   StabilityGuard guard(proto.max_overlap_ratio, p.min_radius(), out.dt, law_name);
   const long long first_step = sys.step;

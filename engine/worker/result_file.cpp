@@ -29,6 +29,9 @@ nlohmann::json result_json(const JobSpec& job, const RunOutcome& out,
   r["relax_steps"] = out.relax_steps;
   r["dt"] = out.dt;
   r["t_ref"] = out.t_ref;
+  // gamma t_ref / (2R): the compression rate in units of one box-edge displacement of a
+  // diameter per reference time; comparable across materials (README, Compression rate).
+  r["rate_dimensionless"] = job.protocol.rate * out.t_ref / (2 * job.scene.radius);
   r["time"] = out.time;
   r["wall_time"] = out.wall_time;
   r["particle_steps_per_second"] =
