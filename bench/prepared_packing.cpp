@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <filesystem>
 #include <limits>
 
@@ -17,7 +18,9 @@ Scene glass_beads(long long n, double mu, double phi) {
           {{"scene", {{"material", "glass_beads"}, {"n", n}, {"seed", 1}, {"friction", friction}}},
            {"protocol",
             {{"phi", phi},
-             {"rate", std::isinf(mu) ? 20.0 : 100.0},
+             // The same strain rate at every N (rate / L), so that every scale sees the same
+             // compression and the preparation takes the same number of steps.
+             {"rate", (std::isinf(mu) ? 20.0 : 100.0) * std::cbrt(static_cast<double>(n) / 1e4)},
              {"log_every", 100000},
              {"checkpoint_end", true},
              {"relax", {{"window", 1000}, {"max_steps", 2000}}}}}}};

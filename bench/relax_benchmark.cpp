@@ -4,6 +4,9 @@
 #include <benchmark/benchmark.h>
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 
@@ -34,6 +37,17 @@ double bytes_per_particle(const System& sys) {
   return bytes / n;
 }
 
+// Resident set size of this process [bytes], from /proc/self/statm.
+double resident_bytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  long pages = 0, resident = 0;
+  if (f) {
+    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+    std::fclose(f);
+  }
+  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
+
 template <class Law>
 void relax(benchmark::State& state, const Scene& scene, Law (*make)(const SceneSpec&),
            int threads) {
@@ -54,6 +68,8 @@ void relax(benchmark::State& state, const Scene& scene, Law (*make)(const SceneS
   state.counters["particle_steps_per_s"] =
       benchmark::Counter(static_cast<double>(steps) * n, benchmark::Counter::kIsRate);
   state.counters["bytes_per_particle"] = bytes_per_particle(sys);
+  // What the process holds, all of it (binary, allocator, buffers): the honest upper bound.
+  state.counters["rss_bytes_per_particle"] = resident_bytes() / n;
   state.counters["pairs_per_particle"] = static_cast<double>(sys.list.pairs()) / n;
   state.counters["phi"] = sys.phi();
   state.counters["threads"] = threads;
@@ -83,7 +99,7 @@ void register_all() {
     add(silicone_droplets(10000, 0.66), &make_emulsion_nonlinear, threads);
   }
   // Scale: cost per particle-step from 1e3 to 1e6 grains.
-  for (long long n : {1000LL, 100000LL, 1000000LL})
+  for (long long n : {1000LL, 100000LL, 1000000LL})  // 1e4 is the first scene above
     add(glass_beads(n, 0.3, 0.64), &make_hertz_mindlin<true>, 1);
 }
 

@@ -51,6 +51,90 @@ class VelocityVerlet {
 
   // One step. new_edge > 0 shrinks the box affinely to that edge [m] after the drift.
   StepReport step(System& sys, double new_edge = 0) {
+    return buffers_.threads() > 1 ? step_threaded(sys, new_edge) : step_serial(sys, new_edge);
+  }
+
+ private:
+  struct ThreadPartial {
+    ForceTally tally;
+    double displacement2 = 0, kinetic = 0, rotational = 0, max_speed2 = 0;
+    char pad[64];  // one cache line between threads' partials
+  };
+
+  // The whole step in one parallel region with three barriers: the fork and join of an
+  // OpenMP region cost more than a barrier, and the serial O(N) passes between regions
+  // (rebuild test, buffer split and zeroing) were what kept two threads far from 2x. The
+  // arithmetic, its partition and its summation order are those of the serial passes, so a
+  // given thread count gives the same bits as before.
+  StepReport step_threaded(System& sys, double new_edge) {
+    Particles& p = sys.particles;
+    const std::size_t n = p.size();
+    const int threads = buffers_.threads();
+    const double h = 0.5 * dt_;
+    const double s = new_edge > 0 ? new_edge / sys.box.edge : 1.0;
+    if (new_edge > 0) sys.box.edge = new_edge;
+    const PeriodicBox box = sys.box;
+    const double budget2 = sys.list.displacement_budget2(p, box);
+    partials_.assign(threads, ThreadPartial{});
+    StepReport r;
+    TangentialHistory* history = Law::kTangential ? &sys.history : nullptr;
+#pragma omp parallel num_threads(threads)
+    {
+      const int t = omp_get_thread_num();
+      const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
+      ThreadPartial& mine = partials_[t];
+      for (std::size_t i = lo; i < hi; ++i) {
+        p.vel[i] += p.force[i] * (h * p.inv_mass[i]);
+        Vec3 x = p.pos[i] + p.vel[i] * dt_;
+        if (new_edge > 0) x *= s;  // affine remap into the shrunk box
+        p.pos[i] = box.wrap(x);
+        if constexpr (Law::kTangential) p.omega[i] += p.torque[i] * (h * p.inv_inertia[i]);
+      }
+      if (budget2 >= 0) mine.displacement2 = sys.list.max_displacement2(p, box, lo, hi);
+#pragma omp barrier
+#pragma omp single
+      {
+        bool due = budget2 < 0;
+        for (const ThreadPartial& q : partials_) due = due || q.displacement2 > budget2;
+        if (due) r.rebuilt = refresh_list(sys, true);
+        if (!buffers_.split_for(sys.list, n)) buffers_.split(sys.list, n, Law::kTangential);
+      }  // implicit barrier: the list and the split are ready
+      buffers_.zero(t);
+      mine.tally =
+          accumulate_contact_forces(p, box, sys.list, history, law_, dt_, buffers_.begin(t),
+                                    buffers_.end(t), buffers_.force(t), buffers_.torque(t));
+#pragma omp barrier
+      double e = 0, er = 0, v2max = 0;
+      for (std::size_t i = lo; i < hi; ++i) {
+        p.force[i] = buffers_.force_sum(i);
+        if constexpr (Law::kTangential) p.torque[i] = buffers_.torque_sum(i);
+        damp(p, static_cast<std::ptrdiff_t>(i));
+        p.vel[i] += p.force[i] * (h * p.inv_mass[i]);
+        const double v2 = dot(p.vel[i], p.vel[i]);
+        e += p.mass[i] * v2;
+        v2max = std::max(v2max, v2);
+        if constexpr (Law::kTangential) {
+          p.omega[i] += p.torque[i] * (h * p.inv_inertia[i]);
+          er += dot(p.omega[i], p.omega[i]) / p.inv_inertia[i];
+        }
+      }
+      mine.kinetic = e, mine.rotational = er, mine.max_speed2 = v2max;
+    }
+    for (const ThreadPartial& q : partials_) {
+      r.tally.virial_trace += q.tally.virial_trace;
+      r.tally.contacts += q.tally.contacts;
+      r.tally.max_overlap = std::max(r.tally.max_overlap, q.tally.max_overlap);
+      r.tally.max_overlap_ratio = std::max(r.tally.max_overlap_ratio, q.tally.max_overlap_ratio);
+      r.kinetic += 0.5 * q.kinetic;
+      r.rotational += 0.5 * q.rotational;
+      r.max_speed2 = std::max(r.max_speed2, q.max_speed2);
+    }
+    ++sys.step;
+    sys.time += dt_;
+    return r;
+  }
+
+  StepReport step_serial(System& sys, double new_edge) {
     Particles& p = sys.particles;
     const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
     const int threads = buffers_.threads();
@@ -102,9 +186,9 @@ class VelocityVerlet {
     return r;
   }
 
- private:
-  bool refresh_list(System& sys) {
-    if (!sys.list.needs_rebuild(sys.particles, sys.box)) return false;
+  // Rebuilds the list (re-homing springs) when it is stale, or unconditionally when `due`.
+  bool refresh_list(System& sys, bool due = false) {
+    if (!due && !sys.list.needs_rebuild(sys.particles, sys.box)) return false;
     if constexpr (Law::kTangential) {
       if (sys.list.builds() == 0) {
         sys.list.build(sys.particles, sys.box);
@@ -137,6 +221,7 @@ class VelocityVerlet {
   double dt_, b_, b_rot_;
   NeighbourList old_list_;
   ThreadBuffers buffers_;
+  std::vector<ThreadPartial> partials_;
 };
 
 }  // namespace jamlab

@@ -109,14 +109,28 @@ void NeighbourList::build(const Particles& p, const PeriodicBox& box) {
   remember_reference(p, box);
 }
 
-bool NeighbourList::needs_rebuild(const Particles& p, const PeriodicBox& box) const {
-  if (reference_.size() != p.size() || builds_ == 0) return true;
+double NeighbourList::displacement_budget2(const Particles& p, const PeriodicBox& box) const {
+  if (reference_.size() != p.size() || builds_ == 0) return -1;
   // Pair distances scale with the box; a pair outside the list had r0 >= cutoff, so now
   // r >= cutoff * L / L0 - 2 max|d|. Rebuild before that can fall below R_i + R_j.
   const double shrink = max_cutoff_ * std::max(0.0, 1.0 - box.edge / reference_edge_);
   const double budget = 0.5 * (skin_ - shrink);
-  if (budget <= 0) return true;
-  const double budget2 = budget * budget;
+  return budget > 0 ? budget * budget : -1;
+}
+
+double NeighbourList::max_displacement2(const Particles& p, const PeriodicBox& box, std::size_t lo,
+                                        std::size_t hi) const {
+  double worst = 0;
+  for (std::size_t i = lo; i < hi; ++i) {
+    const Vec3 d = box.minimum_image(p.pos[i] - reference_[i] * box.edge);
+    worst = std::max(worst, dot(d, d));
+  }
+  return worst;
+}
+
+bool NeighbourList::needs_rebuild(const Particles& p, const PeriodicBox& box) const {
+  const double budget2 = displacement_budget2(p, box);
+  if (budget2 < 0) return true;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3 d = box.minimum_image(p.pos[i] - reference_[i] * box.edge);
     if (dot(d, d) > budget2) return true;

@@ -25,6 +25,12 @@ class NeighbourList {
   // True once some pair not in the list might touch: twice the largest non-affine
   // displacement plus the affine shrink of the largest list cutoff exceeds the skin.
   bool needs_rebuild(const Particles& p, const PeriodicBox& box) const;
+  // The same test in two halves, so that threads can share the O(N) part: the squared
+  // displacement each particle may have before a rebuild is due in this box (negative: due
+  // now), and the largest squared displacement since the build over particles [lo, hi).
+  double displacement_budget2(const Particles& p, const PeriodicBox& box) const;
+  double max_displacement2(const Particles& p, const PeriodicBox& box, std::size_t lo,
+                           std::size_t hi) const;
 
   double skin() const { return skin_; }
   void set_skin(double s) { skin_ = s; }

@@ -6,7 +6,7 @@
 
 namespace jamlab {
 
-void ThreadBuffers::prepare(const NeighbourList& nl, std::size_t n, bool with_torque) {
+void ThreadBuffers::split(const NeighbourList& nl, std::size_t n, bool with_torque) {
   bounds_.assign(threads_ + 1, n);
   bounds_[0] = 0;
   const std::size_t pairs = nl.pairs();
@@ -17,26 +17,32 @@ void ThreadBuffers::prepare(const NeighbourList& nl, std::size_t n, bool with_to
     bounds_[t] = i;
   }
   force_.resize(threads_);
-  if (with_torque) torque_.resize(threads_);
-#pragma omp parallel for num_threads(threads_) schedule(static, 1)
-  for (int t = 0; t < threads_; ++t) {
-    force_[t].assign(n, Vec3{});
-    if (with_torque) torque_[t].assign(n, Vec3{});
+  for (auto& f : force_) f.resize(n);
+  if (with_torque) {
+    torque_.resize(threads_);
+    for (auto& q : torque_) q.resize(n);
   }
+  split_builds_ = nl.builds();
+  split_n_ = n;
+}
+
+void ThreadBuffers::zero(int t) {
+  std::fill(force_[t].begin(), force_[t].end(), Vec3{});
+  if (!torque_.empty()) std::fill(torque_[t].begin(), torque_[t].end(), Vec3{});
+}
+
+void ThreadBuffers::prepare(const NeighbourList& nl, std::size_t n, bool with_torque) {
+  split(nl, n, with_torque);
+#pragma omp parallel for num_threads(threads_) schedule(static, 1)
+  for (int t = 0; t < threads_; ++t) zero(t);
 }
 
 void ThreadBuffers::reduce_into(Particles& p, bool with_torque) {
   const std::size_t n = p.size();
 #pragma omp for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    Vec3 f = force_[0][i];
-    for (int t = 1; t < threads_; ++t) f += force_[t][i];
-    p.force[i] = f;
-    if (with_torque) {
-      Vec3 q = torque_[0][i];
-      for (int t = 1; t < threads_; ++t) q += torque_[t][i];
-      p.torque[i] = q;
-    }
+    p.force[i] = force_sum(i);
+    if (with_torque) p.torque[i] = torque_sum(i);
   }
 }
 
