@@ -14,7 +14,7 @@ class RelaxationMonitor {
 
   RelaxationMonitor(const RelaxSpec& spec, long long particles);
 
-  // Feed every relaxation step: pressure [Pa], kinetic energy [J] (translation + rotation).
+  // Feed every relaxation step: pressure [Pa], translational kinetic energy [J].
   Verdict observe(double pressure, double kinetic_energy);
 
   long long steps() const { return steps_; }

@@ -67,7 +67,11 @@ double pressure_of(const ForceTally& t, double volume) {
   return t.virial_trace / (3 * volume);
 }
 
-// The paper's relaxation: damped MD at constant volume until RelaxationMonitor decides.
+// The paper's relaxation: damped MD at constant volume until RelaxationMonitor decides. The
+// monitor sees the translational kinetic energy only: the paper damps translation alone, so
+// grains that spun up during compression keep spinning in an unjammed packing, and with
+// rotation counted such packings ran to relax.max_steps (68% of the quickstart's steps). A
+// spinning grain whose centre is at rest cannot touch anything, so the answer is certain.
 template <class Advance, class Yielded>
 void relax_with_damped_md(System& sys, const Particles& p, const RelaxSpec& spec, StepReport& rep,
                           Advance& advance, Yielded& yielded, RunOutcome& out) {
@@ -75,11 +79,11 @@ void relax_with_damped_md(System& sys, const Particles& p, const RelaxSpec& spec
   auto verdict = RelaxationMonitor::Verdict::kContinue;
   if (!yielded())
     verdict =
-        monitor.observe(pressure_of(rep.tally, sys.box.volume()), rep.kinetic + rep.rotational);
+        monitor.observe(pressure_of(rep.tally, sys.box.volume()), rep.kinetic);
   while (verdict == RelaxationMonitor::Verdict::kContinue && !yielded()) {
     advance(0);
     verdict =
-        monitor.observe(pressure_of(rep.tally, sys.box.volume()), rep.kinetic + rep.rotational);
+        monitor.observe(pressure_of(rep.tally, sys.box.volume()), rep.kinetic);
   }
   out.relax_steps = monitor.steps();
   out.pressure_spread = monitor.spread();
