@@ -1,6 +1,7 @@
 add_library(jamlab_core STATIC
   checkpoint.cpp
   contact_count.cpp
+  heartbeat.cpp
   initial_config.cpp
   job.cpp
   json_fields.cpp

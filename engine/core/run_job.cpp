@@ -12,6 +12,7 @@
 #include "core/errors.hpp"
 #include "core/fire_minimizer.hpp"
 #include "core/force_laws.hpp"
+#include "core/heartbeat.hpp"
 #include "core/initial_config.hpp"
 #include "core/relaxation_monitor.hpp"
 #include "core/scene_physics.hpp"
@@ -148,6 +149,8 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
     rep = observe_state(sys, law);
   }
   ThermoLog thermo(out_dir + "/thermo.csv", proto.log_every);
+  Heartbeat heartbeat(out_dir, sys.step);
+  auto phi_now = [&]() { return sys.phi(); };
   const CheckpointMeta meta{out.dt, job.resolved().dump()};
   auto save = [&](const std::string& name, double phi) {
     write_checkpoint(out_dir + "/" + name, sys, meta);
@@ -157,11 +160,13 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
   auto advance_hook = [&](const StepReport& r) {
     rep = r;
     guard.check(rep, sys.step);
+    heartbeat.beat(sys.step, phi_now);
     if (thermo.due(sys.step)) thermo.write(sys, rep, pressure_of(rep.tally, sys.box.volume()));
   };
   auto advance = [&](double new_edge) {
     rep = vv.step(sys, new_edge);
     guard.check(rep, sys.step);
+    heartbeat.beat(sys.step, phi_now);
     if (sys.step % kTimeStepCheckEvery == 0)
       guard.check_time_step(stiffest_mode_omega(sys, law), sys.step);
     if (thermo.due(sys.step)) thermo.write(sys, rep, pressure_of(rep.tally, sys.box.volume()));
@@ -223,6 +228,7 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
   out.list_builds = sys.list.builds();
   out.pressure = pressure_of(rep.tally, sys.box.volume());
   if (out.status != "unstable") {
+    heartbeat.mark(sys.step, sys.phi(), "measure");
     if (thermo.last_written() != sys.step)
       thermo.write(sys, rep, out.pressure);  // the final state always has a row
     if (proto.checkpoint_end && out.status != "yielded") save("checkpoint-end.bin", out.phi);
