@@ -66,7 +66,13 @@ int run_command(const RunArgs& a, const std::atomic<bool>& interrupt) {
           worker.string());
       return kExitError;
     }
-    auto problems = preflight_jobs(study, worker, opt.runs_dir / "preflight");
+    std::vector<std::string> problems;
+    try {
+      problems = preflight_jobs(study, worker, opt.runs_dir / "preflight");
+    } catch (const std::exception& e) {
+      spdlog::error("cannot use the runs directory {}: {}", opt.runs_dir.string(), e.what());
+      return kExitError;
+    }
     if (!problems.empty()) {
       for (const auto& p : problems) spdlog::error("{}: {}", a.study.string(), p);
       return kExitBadStudy;
@@ -106,6 +112,9 @@ int run_command(const RunArgs& a, const std::atomic<bool>& interrupt) {
   } catch (const DatabaseBusy& e) {
     spdlog::error("{}", e.what());
     return kExitRefused;
+  } catch (const StorageError& e) {
+    spdlog::error("{}", e.what());
+    return kExitError;
   }
 }
 

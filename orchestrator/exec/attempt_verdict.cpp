@@ -15,6 +15,7 @@ Verdict judge_attempt(const Completion& c, const std::variant<ResultFile, Result
     return v;
   };
   if (c.timed_out) return fail("timed_out", false, c.message);
+  if (c.hung) return fail("hung", false, c.message);
   const ResultFile* r = std::get_if<ResultFile>(&result);
   std::string problem = r ? "" : std::get<ResultProblem>(result).what;
   std::string msg = r && r->json.contains("message") && r->json["message"].is_string()

@@ -12,7 +12,7 @@ namespace jamlab::orch {
 struct Verdict {
   std::string attempt_state;  // succeeded, failed, yielded
   std::string reason;         // ok, bad_input, unstable, internal_error, crashed, timed_out,
-                              // corrupt_result, yielded
+                              // corrupt_result, hung, yielded
   bool ingest = false;        // store the result file (done jobs, and unstable runs)
   bool job_done = false;
   bool permanent = false;  // fail the job now: retrying would give the same answer

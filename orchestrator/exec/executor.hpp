@@ -21,6 +21,7 @@ struct LaunchRequest {
   std::filesystem::path work_dir;  // the worker's --out; result.json appears here
   int threads = 1;
   double timeout_s = 0;  // 0: none
+  double hang_s = 0;     // kill when the heartbeat file has not changed for this long; 0: never
   std::optional<std::filesystem::path> resume_checkpoint;
 };
 
@@ -42,6 +43,7 @@ struct AttemptRecord {
   std::filesystem::path work_dir;
   double started_at = 0;  // epoch seconds
   double timeout_s = 0;
+  double hang_s = 0;
 };
 
 struct Completion {
@@ -49,6 +51,7 @@ struct Completion {
   std::optional<int> exit_code;  // nullopt: unknown (a re-attached process) or signalled
   std::optional<int> signal;
   bool timed_out = false;
+  bool hung = false;  // killed: no progress (heartbeat) for the hang time
   std::string message;
 };
 

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -30,6 +31,38 @@ bool process_alive(std::int64_t pid, const std::string& needle) {
   std::stringstream ss;
   ss << cmd.rdbuf();
   return ss.str().find(needle) != std::string::npos;
+}
+
+std::string read_heartbeat(const std::filesystem::path& work_dir) {
+  std::ifstream in(work_dir / "heartbeat", std::ios::binary);
+  std::string s;
+  std::getline(in, s);
+  return s;
+}
+
+std::optional<std::int64_t> find_process(const std::string& needle) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::int64_t pid = std::stoll(name);
+    if (pid != ::getpid() && process_alive(pid, needle)) return pid;
+  }
+  return std::nullopt;
+}
+
+std::string LocalExecutor::hang_check(Proc& p, double now) {
+  if (p.hang_s <= 0 || now < p.next_look) return "";
+  p.next_look = now + std::min(1.0, p.hang_s / 4);
+  std::string beat = read_heartbeat(p.work_dir);
+  if (beat != p.beat) {
+    p.beat = beat;
+    p.progressed = now;
+    return "";
+  }
+  if (now - p.progressed < p.hang_s) return "";
+  return fmt::format("hung: no progress for {:.0f} s (hang_s {:.0f}; last heartbeat: {})",
+                     now - p.progressed, p.hang_s, beat.empty() ? "none" : beat);
 }
 
 LocalExecutor::LocalExecutor(std::filesystem::path worker) : worker_(std::move(worker)) {}
@@ -65,7 +98,8 @@ LaunchInfo LocalExecutor::launch(const LaunchRequest& r) {
     ::_exit(127);
   }
   ::setpgid(pid, pid);  // also from the parent: no race with the child's own call
-  procs_[r.attempt_id] = Proc{pid, now_seconds(), r.timeout_s, false, r.work_dir};
+  double now = now_seconds();
+  procs_[r.attempt_id] = Proc{pid, now, r.timeout_s, false, r.work_dir, r.hang_s, "", now, now};
   return LaunchInfo{host_name(), pid, ""};
 }
 
@@ -83,6 +117,12 @@ std::vector<Completion> LocalExecutor::poll_once() {
       c.timed_out = true;
       c.message =
           fmt::format("killed after {:.0f} s (timeout {:.0f} s)", now - p.started, p.timeout_s);
+      finished = true;
+    } else if (std::string hung = hang_check(p, now); !hung.empty()) {
+      ::kill(-static_cast<pid_t>(p.pid), SIGKILL);
+      if (!p.adopted) ::waitpid(static_cast<pid_t>(p.pid), nullptr, 0);
+      c.hung = true;
+      c.message = hung;
       finished = true;
     } else if (p.adopted) {
       finished = !process_alive(p.pid, p.work_dir.string());
@@ -122,9 +162,18 @@ std::vector<Completion> LocalExecutor::wait(std::chrono::milliseconds timeout) {
 }
 
 Reattach LocalExecutor::reattach(const AttemptRecord& a) {
-  if (a.host != host_name() || !a.pid) return Reattach::gone;
-  if (!process_alive(*a.pid, a.work_dir.string())) return Reattach::gone;
-  procs_[a.attempt_id] = Proc{*a.pid, a.started_at, a.timeout_s, true, a.work_dir};
+  // No host and no pid: the orchestrator died after starting the worker but before recording
+  // the launch. The worker's command line names its attempt directory, so it is found all the
+  // same rather than run a second time beside itself.
+  if (!a.host.empty() && a.host != host_name()) return Reattach::gone;
+  if (a.host.empty() && a.pid) return Reattach::gone;
+  std::optional<std::int64_t> pid =
+      a.pid ? a.pid : find_process((a.work_dir / "job.json").string());
+  if (!pid || !process_alive(*pid, a.work_dir.string())) return Reattach::gone;
+  double now = now_seconds();
+  procs_[a.attempt_id] =
+      Proc{*pid, a.started_at, a.timeout_s, true, a.work_dir, a.hang_s, read_heartbeat(a.work_dir),
+           now,  now};
   return Reattach::adopted;
 }
 

@@ -1,5 +1,7 @@
 #pragma once
 #include <map>
+#include <optional>
+#include <string>
 
 #include "exec/executor.hpp"
 
@@ -26,11 +28,24 @@ class LocalExecutor : public Executor {
     double timeout_s = 0;
     bool adopted = false;  // not our child: no exit status, poll /proc instead
     std::filesystem::path work_dir;
+    double hang_s = 0;
+    std::string beat;       // the heartbeat file's content when last read
+    double progressed = 0;  // when it last changed (or the process started or was adopted)
+    double next_look = 0;   // the heartbeat file is read about once a second
   };
+  // The reason to kill a worker whose heartbeat stopped changing, or "" while it progresses.
+  std::string hang_check(Proc& p, double now);
   std::vector<Completion> poll_once();
   std::filesystem::path worker_;
   std::map<std::int64_t, Proc> procs_;
 };
+
+// The worker's heartbeat file (docs/worker-contract.md, Progress); "" when there is none.
+std::string read_heartbeat(const std::filesystem::path& work_dir);
+
+// A live process whose command line mentions `needle`, if any (an attempt whose pid was never
+// recorded because the orchestrator died between launching it and recording the launch).
+std::optional<std::int64_t> find_process(const std::string& needle);
 
 // True while pid is a live (not zombie) process whose command line mentions `needle`:
 // a recorded pid may have been reused by an unrelated process since.

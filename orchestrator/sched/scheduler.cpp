@@ -98,8 +98,18 @@ void Scheduler::recover() {
   for (const auto& a : store_.running_attempts()) {
     AttemptRecord rec = a.record;
     rec.timeout_s = study_.execution.timeout_s;
-    auto result = read_result_file(rec.work_dir / "result.json");
-    if (std::holds_alternative<ResultFile>(result)) {
+    rec.hang_s = study_.execution.hang_s;
+    auto has_result = [&] {
+      return std::holds_alternative<ResultFile>(read_result_file(rec.work_dir / "result.json"));
+    };
+    bool finished = has_result();
+    bool adopted = false;
+    if (!finished) {
+      adopted = executor_.executes() && executor_.reattach(rec) == Reattach::adopted;
+      // It may have written its result and exited between the first look and the reattach.
+      finished = !adopted && has_result();
+    }
+    if (finished) {
       // It finished while nobody watched: its result is as good as any.
       store_.event("attempt.recovered", {{"how", "result file present"}},
                    {.job = a.job_id, .attempt = rec.attempt_id});
@@ -107,7 +117,7 @@ void Scheduler::recover() {
       c.attempt_id = rec.attempt_id;
       c.message = "finished while no orchestrator ran";
       finish_attempt(rec.attempt_id, a.job_id, c, rec.work_dir);
-    } else if (executor_.executes() && executor_.reattach(rec) == Reattach::adopted) {
+    } else if (adopted) {
       Statement(db_, "UPDATE attempts SET session_id=? WHERE id=?")
           .bind(1, store_.session())
           .bind(2, rec.attempt_id)
@@ -166,9 +176,29 @@ bool Scheduler::launch_next() {
   // The attempt is recorded before anything starts: a crash from here on leaves a 'running'
   // attempt that the next start finds and resolves.
   const LaunchRequest r = launch_request(*job, attempt_id, dir);
-  std::filesystem::create_directories(dir);
-  write_file_atomically(r.job_file, job->spec.dump(2) + "\n");
-  LaunchInfo info = executor_.launch(r);
+  LaunchInfo info;
+  try {
+    std::filesystem::create_directories(dir);
+    write_file_atomically(r.job_file, job->spec.dump(2) + "\n");
+    info = executor_.launch(r);
+  } catch (const std::exception& e) {
+    // Disk full, a read-only or vanished runs directory: nothing the job did wrong. The
+    // attempt is given up without counting and the run stops; the same command continues
+    // once the directory is writable again. (If even this cannot be recorded, the next start
+    // finds the attempt running without a process and re-queues it the same way.)
+    std::string why = e.what();
+    try {
+      Transaction tx(db_);
+      store_.end_attempt(attempt_id, "lost", "launch_failed", why, std::nullopt, std::nullopt);
+      store_.job_requeue(job->id, false, "launch failed");
+      tx.commit();
+    } catch (const std::exception&) {
+    }
+    throw StorageError(fmt::format(
+        "cannot start an attempt in {}: {}. Nothing was lost: make room or make the directory "
+        "writable, then run the same command again",
+        dir.string(), why));
+  }
   started_[attempt_id] = now_seconds();
   Transaction tx(db_);
   store_.record_launch(attempt_id, info);
@@ -240,6 +270,7 @@ LaunchRequest Scheduler::launch_request(const PendingJob& job, std::int64_t atte
   r.job_file = dir / "job.json";
   r.threads = study_.execution.threads_per_worker;
   r.timeout_s = study_.execution.timeout_s;
+  r.hang_s = study_.execution.hang_s;
   return r;
 }
 

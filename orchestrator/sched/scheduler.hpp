@@ -48,6 +48,12 @@ class DatabaseBusy : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The runs directory cannot take another attempt (full, read-only): the run stops, resumable.
+class StorageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class Scheduler {
  public:
   Scheduler(Db& db, const Study& study, Executor& executor, SchedulerOptions options);

@@ -59,6 +59,7 @@ struct Execution {
   int threads_per_worker = 1;
   int max_attempts = 3;      // attempts that crash, time out or write a corrupt result
   double timeout_s = 86400;  // per attempt
+  double hang_s = 600;       // no heartbeat progress for this long: hung (0: never)
 };
 
 struct Study {

@@ -197,7 +197,7 @@ Study parse_study(const json& j) {
 
   if (j.contains("execution") && c.object(j["execution"], "execution")) {
     const json& e = j["execution"];
-    c.keys(e, "execution", {"threads_per_worker", "max_attempts", "timeout_s"});
+    c.keys(e, "execution", {"threads_per_worker", "max_attempts", "timeout_s", "hang_s"});
     if (auto v = c.integer(e, "execution", "threads_per_worker", false, 1))
       s.execution.threads_per_worker = static_cast<int>(*v);
     if (auto v = c.integer(e, "execution", "max_attempts", false, 1))
@@ -207,6 +207,12 @@ Study parse_study(const json& j) {
         c.fail("execution.timeout_s", e["timeout_s"], "must be > 0");
       else
         s.execution.timeout_s = *v;
+    }
+    if (auto v = c.number(e, "execution", "hang_s", false)) {
+      if (*v < 0)
+        c.fail("execution.hang_s", e["hang_s"], "must be >= 0 (0: no hang detection)");
+      else
+        s.execution.hang_s = *v;
     }
   }
 
