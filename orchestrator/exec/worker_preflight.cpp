@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "study/job_builder.hpp"
+#include "util/atomic_file.hpp"
 #include "util/canonical_json.hpp"
 
 extern char** environ;
@@ -54,7 +55,7 @@ std::vector<std::string> preflight_jobs(const Study& study, const std::filesyste
       double phi = stage.kind == "bisection" ? stage.bisection.lo : h.phi.value_or(0);
       auto job = (stage.kind == "bisection" || h.phi) ? job_at_phi(h.spec, phi) : h.spec;
       auto file = scratch / fmt::format("preflight-{}.json", checked);
-      std::ofstream(file) << job.dump(2);
+      write_file_atomically(file, job.dump(2));
       auto [rc, msg] = validate(worker, file, scratch / "preflight.err");
       if (rc != 0)
         problems.push_back(

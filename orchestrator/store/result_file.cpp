@@ -12,7 +12,9 @@ std::variant<ResultFile, ResultProblem> parse_result_text(const std::string& tex
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // Not only parse_error: a number beyond double range (1e999) throws out_of_range, which
+    // used to escape and stop jamlab at every restart on the same file.
     return ResultProblem{fmt::format("does not parse: {}", e.what())};
   }
   if (!j.is_object()) return ResultProblem{"not a JSON object"};

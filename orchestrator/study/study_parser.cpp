@@ -362,7 +362,7 @@ Study load_study(const std::filesystem::path& file) {
   json j;
   try {
     j = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw StudyError({fmt::format("{}: not valid JSON: {}", file.string(), e.what())});
   }
   return parse_study(j);

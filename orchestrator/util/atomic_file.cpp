@@ -23,15 +23,23 @@ void write_file_atomically(const std::filesystem::path& file, std::string_view c
     ssize_t n = ::write(fd, p, left);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) {
+      int err = errno;
       ::close(fd);
+      ::unlink(tmp.c_str());
+      errno = err;
       throw std::runtime_error(
           fmt::format("cannot write {}: {}", tmp.string(), std::strerror(errno)));
     }
     p += n;
     left -= static_cast<std::size_t>(n);
   }
-  ::fsync(fd);
-  ::close(fd);
+  // A full disk can surface only here (delayed allocation, network file systems).
+  int err = ::fsync(fd) != 0 ? errno : 0;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err != 0) {
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(fmt::format("cannot write {}: {}", tmp.string(), std::strerror(err)));
+  }
   std::filesystem::rename(tmp, file);
 }
 
