@@ -39,7 +39,9 @@ nlohmann::json canonicalize(const nlohmann::json& j) {
 }
 
 std::string canonical_dump(const nlohmann::json& j) {
-  return canonicalize(j).dump();
+  // Invalid UTF-8 is replaced rather than thrown on; valid text dumps exactly as before, so
+  // the hashes already in databases do not change.
+  return canonicalize(j).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string canonical_hash(const nlohmann::json& j) {
