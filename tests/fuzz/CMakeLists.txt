@@ -8,3 +8,7 @@ jamlab_add_test(fuzz_tests LABEL reliability
     packing_io_fuzz_test.cpp
     checkpoint_fuzz_test.cpp
   LIBS jamlab_core)
+# The study parser (the orchestrator's untrusted input), same seeded style.
+jamlab_add_test(study_fuzz_tests LABEL reliability
+  SOURCES fuzz_util.cpp study_fuzz_test.cpp
+  LIBS jamlab_orch jamlab_core)
