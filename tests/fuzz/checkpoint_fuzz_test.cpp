@@ -21,8 +21,8 @@ namespace jamlab::fuzz {
 namespace {
 
 constexpr std::uint64_t kSeed = 4242;
-constexpr int kRawMutations = 5000;
-constexpr int kResealedMutations = 5000;
+const int kRawMutations = 5000 * fuzz_scale();
+const int kResealedMutations = 5000 * fuzz_scale();
 
 // Header offsets (see core/checkpoint.hpp): "JAMLABCK", u32 version, u64 N, u8 rotational,
 // i64 step, f64 time, f64 edge, f64 anchor_edge, i64 anchor_step, f64 dt, u64 job length.

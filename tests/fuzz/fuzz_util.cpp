@@ -57,6 +57,11 @@ void write_file(const std::string& path, const std::string& bytes) {
   if (!out) throw std::runtime_error("cannot write " + path);
 }
 
+int fuzz_scale() {
+  const char* v = std::getenv("JAMLAB_RELIABILITY_LONG");
+  return v && *v && std::string(v) != "0" ? 10 : 1;
+}
+
 std::filesystem::path corpus_dir() {
   return std::filesystem::path(JAMLAB_SOURCE_DIR) / "tests" / "fuzz" / "corpus";
 }

@@ -28,8 +28,8 @@ namespace {
 using nlohmann::json;
 
 constexpr std::uint64_t kSeed = 20261213;
-constexpr int kStructuralMutations = 20000;
-constexpr int kTextualMutations = 10000;
+const int kStructuralMutations = 20000 * fuzz_scale();
+const int kTextualMutations = 10000 * fuzz_scale();
 
 std::string dump_safe(const json& j) {
   return j.dump(-1, ' ', false, json::error_handler_t::replace);

@@ -21,7 +21,7 @@ using measure::ExtxyzExtras;
 using measure::Packing;
 
 constexpr std::uint64_t kSeed = 8128;
-constexpr int kFileMutations = 5000;
+const int kFileMutations = 5000 * fuzz_scale();
 // A declared particle count in this range would make read_extxyz allocate 0.1 GB to many TB
 // up front (it sizes its arrays from line 1 before reading the rows), which would thrash a
 // shared machine; such inputs are counted as skipped and covered by the finding tests below

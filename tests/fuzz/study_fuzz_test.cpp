@@ -21,11 +21,6 @@ using orch::StudyError;
 
 constexpr std::uint64_t kSeed = 0x57ad1e5ULL;
 
-int scaled(int n) {
-  const char* v = std::getenv("JAMLAB_RELIABILITY_LONG");
-  return v && *v && std::string(v) != "0" ? 10 * n : n;
-}
-
 std::vector<json> corpus() {
   std::vector<json> out;
   for (const auto& e : std::filesystem::directory_iterator(corpus_dir() / "studies"))
@@ -197,7 +192,7 @@ TEST(StudyFuzz, StructuralMutationsKeepTheInvariant) {
   Rng rng(kSeed);
   Tally t;
   Timer timer;
-  const int n = scaled(20000);
+  const int n = 20000 * fuzz_scale();
   for (int k = 0; k < n; ++k) {
     json j = rng.pick(seeds);
     const int edits = 1 + static_cast<int>(rng.below(4));
@@ -220,7 +215,7 @@ TEST(StudyFuzz, TextualMutationsKeepTheInvariant) {
   Rng rng(kSeed + 1);
   Tally t;
   Timer timer;
-  const int n = scaled(10000);
+  const int n = 10000 * fuzz_scale();
   const std::string file = dir.file("study.json");
   for (int k = 0; k < n; ++k) {
     std::string s = rng.pick(texts);
