@@ -54,11 +54,9 @@ TEST(Reliability, SigkillAtSeededMomentsEqualsUninterrupted) {
         jamlab(),    "--log-level", "warn", "run",      (dir / "study.json").string(), "--db",
         db.string(), "--jobs",      "2",    "--worker", fault_worker().string()};
   };
-  ::setenv("FAULT_SLEEP", "0.15", 1);
-  ::unsetenv("FAULT_PLAN");
 
   // The reference: one uninterrupted run.
-  ::setenv("FAULT_LEDGER", (dir / "a.ledger").c_str(), 1);
+  fault_env("", "0.15", (dir / "a.ledger").string());
   auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(run(cmd(dir / "a.db"), dir / "a.log"), 0) << slurp(dir / "a.log");
   const double reference_s =
@@ -72,7 +70,7 @@ TEST(Reliability, SigkillAtSeededMomentsEqualsUninterrupted) {
   const int target_kills = long_run() ? 100 : 24;
   const std::uint64_t seed = seed_from_env();
   std::mt19937_64 rng(seed);
-  ::setenv("FAULT_LEDGER", (dir / "b.ledger").c_str(), 1);
+  fault_env("", "0.15", (dir / "b.ledger").string());
   const fs::path b = dir / "b.db";
   int kills = 0, time_kills = 0, event_kills = 0, restarts = 0;
   std::set<long long> points;  // the event count at each kill: where in the study it hit
@@ -129,6 +127,7 @@ TEST(Reliability, SigkillAtSeededMomentsEqualsUninterrupted) {
     final_rc = *rc;  // it finished (or failed) before the kill
     break;
   }
+  fault_env("", "");
   ASSERT_EQ(final_rc, 0) << slurp(dir / "b.log");
 
   // Everything the study computed, compared row by row.

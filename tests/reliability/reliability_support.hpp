@@ -36,6 +36,21 @@ inline std::string jamlab() {
   return (test::bin_dir() / "jamlab").string();
 }
 
+// fault_worker.sh's settings for the next workers: all three are set or cleared together, so
+// one test's plan or ledger (in a directory already removed) never leaks into the next test
+// when they share a process.
+inline void fault_env(const std::string& plan, const std::string& sleep_s,
+                      const std::string& ledger = "") {
+  for (auto [name, value] : {std::pair<const char*, const std::string*>{"FAULT_PLAN", &plan},
+                             {"FAULT_SLEEP", &sleep_s},
+                             {"FAULT_LEDGER", &ledger}}) {
+    if (value->empty())
+      ::unsetenv(name);
+    else
+      ::setenv(name, value->c_str(), 1);
+  }
+}
+
 // The long variant (more kills, more fuzz executions): JAMLAB_RELIABILITY_LONG=1.
 inline bool long_run() {
   const char* v = std::getenv("JAMLAB_RELIABILITY_LONG");

@@ -78,9 +78,7 @@ TEST(Reliability, SqliteReaderHoldingAReadTransactionDoesNotStopTheStudy) {
   TempDir dir;
   std::ofstream(dir / "study.json") << kGrid;
   const fs::path db = dir / "r.db";
-  ::setenv("FAULT_SLEEP", "0.1", 1);
-  ::unsetenv("FAULT_PLAN");
-  ::unsetenv("FAULT_LEDGER");
+  fault_env("", "0.1");
   // Create the database (schema, nothing recorded), then open the read transaction first.
   auto dry = run_cmd(dir, db);
   dry.push_back("--executor");
@@ -129,9 +127,7 @@ TEST(Reliability, SqliteReaderHoldingAReadTransactionDoesNotStopTheStudy) {
 TEST(Reliability, ReadOnlyRunsDirectoryIsAClearErrorAndResumable) {
   TempDir dir;
   std::ofstream(dir / "study.json") << kGrid;
-  ::setenv("FAULT_SLEEP", "0.1", 1);
-  ::unsetenv("FAULT_PLAN");
-  ::unsetenv("FAULT_LEDGER");
+  fault_env("", "0.1");
   Tmpfs runs(dir / "runs", "size=8M");
   if (!runs.ok()) GTEST_SKIP() << runs.why() << " (README, Reliability: the manual test)";
   const fs::path db = dir / "ro.db";
@@ -171,9 +167,7 @@ TEST(Reliability, ReadOnlyRunsDirectoryIsAClearErrorAndResumable) {
 TEST(Reliability, FullDiskStopsTheRunCleanlyAndItResumes) {
   TempDir dir;
   std::ofstream(dir / "study.json") << kGrid;
-  ::setenv("FAULT_SLEEP", "0.2", 1);
-  ::unsetenv("FAULT_PLAN");
-  ::unsetenv("FAULT_LEDGER");
+  fault_env("", "0.2");
   // The reference, on an ordinary disk.
   ASSERT_EQ(run(run_cmd(dir, dir / "ref.db"), dir / "ref.log"), 0) << slurp(dir / "ref.log");
   Tmpfs disk(dir / "disk", "size=2M");
@@ -261,7 +255,7 @@ TEST(Reliability, NewerSchemaDatabaseIsRefusedByteForByte) {
 TEST(Reliability, ChangedStudyUnderAnExistingDatabaseIsRefusedByteForByte) {
   TempDir dir;
   std::ofstream(dir / "study.json") << kGrid;
-  ::setenv("FAULT_SLEEP", "0.05", 1);
+  fault_env("", "0.05");
   const fs::path db = dir / "s.db";
   ASSERT_EQ(run(run_cmd(dir, db), dir / "log1"), 0) << slurp(dir / "log1");
   {

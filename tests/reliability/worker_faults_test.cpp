@@ -34,13 +34,12 @@ std::vector<Completion> wait_all(LocalExecutor& e, double seconds) {
 
 TEST(Reliability, HungWorkerIsKilledAndASlowOneIsNot) {
   TempDir dir;
-  ::setenv("FAULT_PLAN", "0.61:1:hang", 1);
-  ::setenv("FAULT_SLEEP", "2.0", 1);  // beats every 0.05 s for 2 s: slow, not hung
+  fault_env("0.61:1:hang", "2.0");  // the other beats every 0.05 s for 2 s: slow, not hung
   LocalExecutor e(fault_worker());
   auto hung = e.launch(request(dir, 1, 0.61, 0.8));
   e.launch(request(dir, 2, 0.65, 0.8));
   auto done = wait_all(e, 30);
-  ::unsetenv("FAULT_PLAN");
+  fault_env("", "");
   ASSERT_EQ(done.size(), 2u);
   for (const auto& c : done) {
     if (c.attempt_id == 1) {
@@ -106,14 +105,12 @@ TEST(Reliability, FaultyWorkersAreDetectedRecordedAndRetried) {
       [0.60, 0.61, 0.62, 0.63, 0.64, 0.65, 0.66, 0.67, 0.68, 0.69]}}]})";
   std::string plan = "0.69:*:hang";
   for (const auto& f : kFaults) plan += std::string(" ") + f.phi + ":1:" + f.mode;
-  ::setenv("FAULT_PLAN", plan.c_str(), 1);
-  ::setenv("FAULT_SLEEP", "0.2", 1);
-  ::setenv("FAULT_LEDGER", (dir / "ledger").c_str(), 1);
+  fault_env(plan, "0.2", (dir / "ledger").string());
   const fs::path db = dir / "f.db";
   int rc = run({jamlab(), "run", (dir / "study.json").string(), "--db", db.string(), "--jobs", "2",
                 "--worker", fault_worker().string()},
                dir / "log");
-  ::unsetenv("FAULT_PLAN");
+  fault_env("", "");
   EXPECT_EQ(rc, 4) << "finished with one failed job\n" << slurp(dir / "log");
   Reader r(db);
   auto one = [&](const std::string& sql) {
