@@ -7,6 +7,7 @@
 //
 // JAMLAB_KILL_SEED picks the moments (default 20261213); JAMLAB_RELIABILITY_LONG=1 kills 100
 // times instead of 24.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -30,8 +31,22 @@ const char* kStudy = R"({
      "lo": 0.55, "hi": 0.70, "tolerance": 0.01, "max_probes": 10},
     {"name": "scaling", "kind": "scaling", "bisection": "phi_c",
      "dphi": [0.005, 0.01, 0.02, 0.04, 0.08], "min_points": 4},
-    {"name": "grid", "kind": "grid", "axes": {"protocol.phi": [0.60, 0.62, 0.66, 0.68]}}
+    {"name": "grid", "kind": "grid", "axes": {"protocol.phi": GRID}}
   ]})";
+
+// Four grid points; the long run has 64, so that a hundred kills fit into one study (the
+// workers go on while jamlab is dead, so a small study completes whatever the kills).
+std::string study_text() {
+  std::string grid = "[0.60, 0.62, 0.66, 0.68]";
+  if (long_run()) {
+    grid = "[";
+    for (int k = 0; k < 64; ++k) grid += (k ? ", " : "") + fmt::format("{:.4f}", 0.56 + 0.0025 * k);
+    grid += "]";
+  }
+  std::string s = kStudy;
+  s.replace(s.find("GRID"), 4, grid);
+  return s;
+}
 
 std::map<std::string, int> ledger_counts(const fs::path& ledger) {
   std::map<std::string, int> n;
@@ -48,7 +63,7 @@ std::uint64_t seed_from_env() {
 
 TEST(Reliability, SigkillAtSeededMomentsEqualsUninterrupted) {
   TempDir dir;
-  std::ofstream(dir / "study.json") << kStudy;
+  std::ofstream(dir / "study.json") << study_text();
   auto cmd = [&](const fs::path& db) {
     return std::vector<std::string>{
         jamlab(),    "--log-level", "warn", "run",      (dir / "study.json").string(), "--db",
