@@ -6,7 +6,7 @@
 // tests/orchestrator/test_end_to_end.cpp.
 //
 // JAMLAB_KILL_SEED picks the moments (default 20261213); JAMLAB_RELIABILITY_LONG=1 kills 100
-// times instead of 24.
+// times instead of 30.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -82,7 +82,7 @@ TEST(Reliability, SigkillAtSeededMomentsEqualsUninterrupted) {
   ASSERT_GT(jobs_total, 20);
 
   // The same study, killed again and again.
-  const int target_kills = long_run() ? 100 : 24;
+  const int target_kills = long_run() ? 100 : 30;
   const std::uint64_t seed = seed_from_env();
   std::mt19937_64 rng(seed);
   fault_env("", "0.15", (dir / "b.ledger").string());
