@@ -58,6 +58,32 @@ TEST(Reliability, HungWorkerIsKilledAndASlowOneIsNot) {
   EXPECT_FALSE(v.permanent);
 }
 
+// jamlab killed after launching a worker but before recording its pid leaves an attempt with
+// neither host nor pid: the next jamlab finds the worker by its attempt directory instead of
+// running the job a second time beside it.
+TEST(Reliability, WorkerWithoutARecordedPidIsFoundAndAdopted) {
+  TempDir dir;
+  fault_env("", "1.0");
+  LocalExecutor first(fault_worker());
+  auto r = request(dir, 1, 0.65, 0);
+  first.launch(r);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // until it has exec'd
+  AttemptRecord rec;
+  rec.attempt_id = 1;
+  rec.work_dir = r.work_dir;  // host "" and no pid: never recorded
+  LocalExecutor second(fault_worker());
+  EXPECT_EQ(second.reattach(rec), Reattach::adopted);
+  auto done = wait_all(second, 30);
+  fault_env("", "");
+  ASSERT_EQ(done.size(), 1u);
+  EXPECT_TRUE(fs::exists(r.work_dir / "result.json"));
+  first.cancel(1);  // reaps it
+  EXPECT_EQ(second.reattach(rec), Reattach::gone);
+  AttemptRecord other = rec;
+  other.work_dir = dir / "elsewhere/attempt-1";
+  EXPECT_EQ(second.reattach(other), Reattach::gone);
+}
+
 TEST(Reliability, RealWorkerWritesItsHeartbeat) {
   fs::path worker = test::bin_dir() / "jamlab-worker";
   if (!fs::exists(worker)) GTEST_SKIP() << worker << " is not built";
