@@ -22,12 +22,33 @@ Verdict judge_attempt(const Completion& c, const std::variant<ResultFile, Result
                         : "";
   int code = c.exit_code.value_or(-1);
 
-  if (c.exit_code == 5) {
+  // A yielded worker also says so in result.json: that is how an attempt that yielded while
+  // no orchestrator watched (its exit code lost) is still resumed from its checkpoint.
+  if (c.exit_code == 5 || (!c.exit_code && r && r->status == "yielded")) {
     v.attempt_state = "yielded";
     v.reason = "yielded";
     v.message = "the worker checkpointed and stopped on request";
+    if (!c.batch_state.empty()) v.message += " (Slurm " + c.batch_state + ")";
     return v;
   }
+  // Slurm ended the job for its own reasons (scancel, time limit, memory, node): a failure
+  // named by the state, retried. A job Slurm no longer knows and whose result file does not
+  // settle it is "unknown", never done. FAILED (a non-zero exit) and COMPLETED fall through to
+  // the worker contract: its exit codes say more (exit 3, unstable, is not worth a retry).
+  if (!c.batch_state.empty() && c.batch_state != "COMPLETED" && c.batch_state != "FAILED") {
+    if (c.batch_state == "unknown" && r &&
+        (r->status == "converged" || r->status == "not_converged")) {
+      v.attempt_state = "succeeded";
+      v.reason = "ok";
+      v.ingest = true;
+      v.job_done = true;
+      v.message = msg;
+      return v;
+    }
+    return fail(c.batch_state, false, c.message);
+  }
+  if (c.batch_state == "FAILED" && r == nullptr && code != 2 && code != 3 && code != 4)
+    return fail("FAILED", false, c.message + "; result.json " + problem);
   if (r) {
     if (r->status == "converged" || r->status == "not_converged") {
       if (c.exit_code && code != 0)

@@ -27,7 +27,10 @@ struct LaunchRequest {
 struct LaunchInfo {
   std::string host;
   std::optional<std::int64_t> pid;
-  std::string external_id;  // batch system job id; empty for local processes
+  std::string external_id;         // batch system job id ("JOB" or "ARRAYJOB_INDEX"); empty locally
+  std::optional<int> array_index;  // the attempt's task in its job array
+  // Queued by launch(), submitted by the next flush() (batch executors submit arrays).
+  bool deferred = false;
 };
 
 // What a previous orchestrator recorded about an attempt it left running.
@@ -50,6 +53,9 @@ struct Completion {
   std::optional<int> signal;
   bool timed_out = false;
   std::string message;
+  // A batch system's terminal state (COMPLETED, FAILED, TIMEOUT, ...; "unknown" when it no
+  // longer knows the job); empty for local processes. judge_attempt reads it.
+  std::string batch_state;
 };
 
 enum class Reattach { adopted, gone };
@@ -59,10 +65,18 @@ class Executor {
   virtual ~Executor() = default;
   virtual std::string name() const = 0;
   virtual LaunchInfo launch(const LaunchRequest& request) = 0;
+  // Submits what launch() deferred, together (one Slurm job array); returns each attempt's
+  // launch. Attempts whose submission failed are reported by the next wait().
+  virtual std::vector<std::pair<std::int64_t, LaunchInfo>> flush() { return {}; }
   // Waits up to `timeout` for attempts to finish; returns those that did (maybe none).
   virtual std::vector<Completion> wait(std::chrono::milliseconds timeout) = 0;
   // Takes over an attempt a dead orchestrator left running, if it still runs.
   virtual Reattach reattach(const AttemptRecord& attempt) = 0;
+  // After reattach() adopted an attempt whose launch was never recorded (the orchestrator
+  // died between submitting and recording): what the executor found, to be recorded now.
+  virtual std::optional<LaunchInfo> found_launch(std::int64_t /*attempt_id*/) const {
+    return std::nullopt;
+  }
   // Stops an attempt; it is not reported by wait() afterwards.
   virtual void cancel(std::int64_t attempt_id) = 0;
   virtual int running() const = 0;

@@ -112,9 +112,12 @@ void Scheduler::recover() {
           .bind(1, store_.session())
           .bind(2, rec.attempt_id)
           .run();
-      store_.event("attempt.reattached", {{"pid", rec.pid.value_or(0)}},
+      store_.event("attempt.reattached",
+                   {{"pid", rec.pid.value_or(0)}, {"external_id", rec.external_id}},
                    {.job = a.job_id, .attempt = rec.attempt_id});
       started_[rec.attempt_id] = rec.started_at;
+      if (auto found = executor_.found_launch(rec.attempt_id))
+        store_.record_launch(rec.attempt_id, *found);
       spdlog::info("re-attached to running attempt {} of job {}", rec.number,
                    rec.job_hash.substr(0, 12));
     } else {
@@ -138,6 +141,7 @@ bool Scheduler::launch_next() {
   std::optional<PendingJob> job;
   std::int64_t attempt_id = 0;
   std::filesystem::path dir;
+  std::optional<std::filesystem::path> resume;
   {
     Transaction tx(db_);
     job = store_.next_pending(ctx_.study_id);
@@ -159,21 +163,47 @@ bool Scheduler::launch_next() {
         return true;
       }
     }
+    // A job whose last attempt yielded (walltime, SIGUSR1) continues from that attempt's
+    // checkpoint instead of starting over.
+    if (auto prev = store_.yield_checkpoint(job->id)) {
+      std::filesystem::path ckpt = std::filesystem::path(*prev) / "checkpoint-yield.bin";
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(ckpt, ec))
+        resume = ckpt;
+      else
+        spdlog::warn("job {}: yielded attempt left no {}; starting over", job->hash.substr(0, 12),
+                     ckpt.string());
+    }
     dir = opt_.runs_dir / job->hash.substr(0, 16) / fmt::format("attempt-{}", job->attempts + 1);
     attempt_id = store_.start_attempt(*job, executor_.name(), dir.string());
+    if (resume) store_.set_resume_from(attempt_id, resume->string());
     tx.commit();
   }
   // The attempt is recorded before anything starts: a crash from here on leaves a 'running'
   // attempt that the next start finds and resolves.
-  const LaunchRequest r = launch_request(*job, attempt_id, dir);
+  LaunchRequest r = launch_request(*job, attempt_id, dir);
+  r.resume_checkpoint = resume;
   std::filesystem::create_directories(dir);
-  write_file_atomically(r.job_file, job->spec.dump(2) + "\n");
+  // The worker resumes through its job file: the same job, starting from the checkpoint (which
+  // holds the step count and the compression's anchor, so the run continues where it stopped).
+  nlohmann::json spec = job->spec;
+  if (resume) spec["protocol"]["start"] = {{"kind", "checkpoint"}, {"path", resume->string()}};
+  write_file_atomically(r.job_file, spec.dump(2) + "\n");
   LaunchInfo info = executor_.launch(r);
   started_[attempt_id] = now_seconds();
+  if (info.deferred) return true;  // recorded by flush_launches()
   Transaction tx(db_);
   store_.record_launch(attempt_id, info);
   tx.commit();
   return true;
+}
+
+void Scheduler::flush_launches() {
+  auto launched = executor_.flush();
+  if (launched.empty()) return;
+  Transaction tx(db_);
+  for (const auto& [attempt_id, info] : launched) store_.record_launch(attempt_id, info);
+  tx.commit();
 }
 
 void Scheduler::handle(const Completion& c) {
@@ -294,6 +324,7 @@ RunSummary Scheduler::run() {
       return result;
     }
     while (executor_.running() < opt_.slots && launch_next()) dirty = true;
+    flush_launches();
     if (dirty) report_progress();
     dirty = false;
     if (executor_.running() == 0) {

@@ -64,6 +64,7 @@ class Scheduler {
   void recover();
   void reconcile_all();
   bool launch_next();
+  void flush_launches();
   void handle(const Completion& c);
   void finish_attempt(std::int64_t attempt_id, std::int64_t job_id, const Completion& c,
                       const std::filesystem::path& work_dir);

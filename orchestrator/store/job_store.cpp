@@ -96,16 +96,35 @@ std::int64_t Store::start_attempt(const PendingJob& job, const std::string& exec
 }
 
 void Store::record_launch(std::int64_t attempt_id, const LaunchInfo& info) {
-  Statement(db_, "UPDATE attempts SET host=?, pid=?, external_id=? WHERE id=?")
+  Statement(db_, "UPDATE attempts SET host=?, pid=?, external_id=?, array_index=? WHERE id=?")
       .bind(1, info.host)
       .bind(2, info.pid)
       .bind(3, info.external_id.empty() ? std::optional<std::string>() : info.external_id)
-      .bind(4, attempt_id)
+      .bind(4, info.array_index ? std::optional<std::int64_t>(*info.array_index) : std::nullopt)
+      .bind(5, attempt_id)
       .run();
   nlohmann::json d = {{"host", info.host}};
   if (info.pid) d["pid"] = *info.pid;
   if (!info.external_id.empty()) d["external_id"] = info.external_id;
+  if (info.array_index) d["array_index"] = *info.array_index;
   event("attempt.launched", d, {.job = attempt_job(attempt_id), .attempt = attempt_id});
+}
+
+void Store::set_resume_from(std::int64_t attempt_id, const std::string& checkpoint) {
+  Statement(db_, "UPDATE attempts SET resume_from=? WHERE id=?")
+      .bind(1, checkpoint)
+      .bind(2, attempt_id)
+      .run();
+}
+
+std::optional<std::string> Store::yield_checkpoint(std::int64_t job_id) {
+  // Only the latest attempt counts: a yielded attempt followed by a failed one (its resume
+  // broke) starts over from scratch.
+  Statement q(db_,
+              "SELECT state, work_dir FROM attempts WHERE job_id=? ORDER BY number DESC LIMIT 1");
+  q.bind(1, job_id);
+  if (!q.step() || q.text(0) != "yielded") return std::nullopt;
+  return q.text(1);
 }
 
 std::vector<RunningAttempt> Store::running_attempts() {

@@ -16,12 +16,13 @@ std::variant<ResultFile, ResultProblem> parse_result_text(const std::string& tex
     return ResultProblem{fmt::format("does not parse: {}", e.what())};
   }
   if (!j.is_object()) return ResultProblem{"not a JSON object"};
-  static const std::set<std::string> statuses = {"converged", "not_converged", "unstable", "error"};
+  static const std::set<std::string> statuses = {"converged", "not_converged", "unstable", "error",
+                                                 "yielded"};
   if (!j.contains("status") || !j["status"].is_string() ||
       !statuses.count(j["status"].get<std::string>()))
     return ResultProblem{
         fmt::format("status: {}: expected one of converged, not_converged, "
-                    "unstable, error",
+                    "unstable, error, yielded",
                     j.contains("status") ? j["status"].dump() : "missing")};
   // A truncated or garbled number would otherwise land in the results table as NULL or 0.
   for (const char* k : {"phi", "pressure", "z", "floater_fraction", "steps", "wall_time", "box"})

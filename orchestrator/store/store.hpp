@@ -96,6 +96,10 @@ class Store {
   std::int64_t start_attempt(const PendingJob& job, const std::string& executor,
                              const std::string& work_dir);
   void record_launch(std::int64_t attempt_id, const LaunchInfo& info);
+  void set_resume_from(std::int64_t attempt_id, const std::string& checkpoint);
+  // The work directory of the job's latest attempt when that attempt yielded (its
+  // checkpoint-yield.bin is where the next attempt continues); nullopt otherwise.
+  std::optional<std::string> yield_checkpoint(std::int64_t job_id);
   std::vector<RunningAttempt> running_attempts();
   void end_attempt(std::int64_t attempt_id, const std::string& state, const std::string& reason,
                    const std::string& message, std::optional<int> exit_code,

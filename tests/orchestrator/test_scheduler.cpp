@@ -279,6 +279,41 @@ TEST(Scheduler, CrashedJobsAreRetriedUpToTheLimit) {
   EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM attempts WHERE reason='crashed'"), 2);
 }
 
+// A worker that yields (SIGUSR1: walltime) leaves checkpoint-yield.bin; the next attempt
+// starts from it instead of from scratch, and the yield does not count as a failure.
+TEST(Scheduler, YieldedAttemptResumesFromItsCheckpoint) {
+  Harness h(grid_study({0.6}, {0.01}));
+  FakeExecutor yielding([](const json& j, int attempt) {
+    if (attempt > 2) return test::fake_ok(j, attempt);
+    FakeOutcome o;
+    o.exit_code = 5;
+    o.result = json{{"status", "yielded"}, {"message", "SIGUSR1"}};
+    o.files["checkpoint-yield.bin"] = "state";
+    return o;
+  });
+  h.run(yielding);
+  ASSERT_EQ(yielding.launched.size(), 3u);
+  EXPECT_FALSE(yielding.launched[0]["protocol"].contains("start"));
+  for (int i : {1, 2}) {
+    const json& start = yielding.launched[i]["protocol"]["start"];
+    EXPECT_EQ(start["kind"], "checkpoint");
+    EXPECT_NE(
+        start["path"].get<std::string>().find(fmt::format("attempt-{}/checkpoint-yield.bin", i)),
+        std::string::npos)
+        << start.dump();
+  }
+  EXPECT_EQ(h.text("SELECT state FROM jobs"), "done");
+  EXPECT_EQ(h.scalar("SELECT failures FROM jobs"), 0);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM attempts WHERE state='yielded'"), 2);
+  EXPECT_NE(h.text("SELECT resume_from FROM attempts WHERE number=3")
+                .find("attempt-2/checkpoint-yield.bin"),
+            std::string::npos);
+  // The job itself is unchanged: the resume lives in the attempt's job file only.
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM jobs WHERE json_extract(spec, '$.protocol.start') "
+                     "IS NOT NULL"),
+            0);
+}
+
 TEST(Scheduler, RetryLimitThenFailedWithReason) {
   Harness h(grid_study({0.6}, {0.01}));
   FakeExecutor broken([](const json&, int) {
