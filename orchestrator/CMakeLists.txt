@@ -20,6 +20,11 @@ add_library(jamlab_orch STATIC
   exec/fake_executor.cpp
   exec/attempt_verdict.cpp
   exec/worker_preflight.cpp
+  exec/command_runner.cpp
+  exec/slurm_state.cpp
+  exec/slurm_commands.cpp
+  exec/batch_script.cpp
+  exec/slurm_executor.cpp
   store/result_file.cpp
   store/event_log.cpp
   store/study_registry.cpp

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace jamlab::orch {
 
@@ -16,6 +17,13 @@ struct RunArgs {
   std::optional<std::filesystem::path> runs_dir;
   bool new_version = false;
   std::string command_line;
+  // --executor slurm: set options override the study's execution.slurm.
+  struct SlurmOverrides {
+    std::optional<std::string> partition, time_limit;
+    std::optional<int> cpus_per_task, array_limit, signal_lead_s;
+    std::vector<std::string> sbatch_args;
+    std::optional<double> poll_s;
+  } slurm;
 };
 
 // Exit codes of `jamlab run`.

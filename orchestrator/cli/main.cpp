@@ -36,8 +36,30 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--db", run.db, "SQLite database file (created if missing)")->required();
   run_cmd->add_option("--jobs,-j", jobs, "workers at once (default: cores / threads per worker)")
       ->check(CLI::PositiveNumber);
-  run_cmd->add_option("--executor", run.executor, "local or dry-run")
-      ->check(CLI::IsMember({"local", "dry-run"}));
+  run_cmd->add_option("--executor", run.executor, "local, slurm or dry-run")
+      ->check(CLI::IsMember({"local", "slurm", "dry-run"}));
+  // Slurm: each overrides the study's execution.slurm (README, Running on Slurm).
+  run_cmd->add_option("--partition", run.slurm.partition, "Slurm partition (sbatch --partition)");
+  run_cmd->add_option("--time-limit", run.slurm.time_limit,
+                      "Slurm time limit per attempt (sbatch --time, e.g. 2:00:00)");
+  run_cmd
+      ->add_option("--cpus-per-task", run.slurm.cpus_per_task,
+                   "CPUs per Slurm task = worker threads (default: threads_per_worker)")
+      ->check(CLI::PositiveNumber);
+  run_cmd
+      ->add_option("--sbatch-arg", run.slurm.sbatch_args,
+                   "extra sbatch argument, e.g. --sbatch-arg=--account=phys (repeatable)")
+      ->allow_extra_args(false);
+  run_cmd
+      ->add_option("--array-limit", run.slurm.array_limit,
+                   "array tasks of one submission running at once (%K; 0: no limit)")
+      ->check(CLI::NonNegativeNumber);
+  run_cmd
+      ->add_option("--signal-lead", run.slurm.signal_lead_s,
+                   "seconds before the time limit the worker is told to checkpoint (USR1)")
+      ->check(CLI::PositiveNumber);
+  run_cmd->add_option("--slurm-poll", run.slurm.poll_s, "seconds between Slurm queries")
+      ->check(CLI::PositiveNumber);
   std::string worker, runs_dir;
   run_cmd->add_option("--worker", worker, "path of jamlab-worker (default: beside jamlab)");
   run_cmd->add_option("--runs-dir", runs_dir, "attempt directories (default: DB-stem-runs/)");

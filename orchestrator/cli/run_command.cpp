@@ -8,11 +8,16 @@
 #include "cli/open_database.hpp"
 #include "exec/dry_run_executor.hpp"
 #include "exec/local_executor.hpp"
+#include "exec/slurm_commands.hpp"
+#include "exec/slurm_executor.hpp"
 #include "exec/worker_preflight.hpp"
 #include "sched/scheduler.hpp"
 #include "study/study_parser.hpp"
 
 namespace jamlab::orch {
+
+// Attempts queued on Slurm at once unless --jobs says otherwise.
+constexpr int kSlurmDefaultSlots = 1000;
 
 std::filesystem::path find_worker(const std::optional<std::filesystem::path>& given) {
   if (given) return *given;
@@ -45,8 +50,12 @@ int run_command(const RunArgs& a, const std::atomic<bool>& interrupt) {
     return kExitBadStudy;
   }
   unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  int slots =
-      a.jobs.value_or(std::max(1, static_cast<int>(cores) / study.execution.threads_per_worker));
+  // On Slurm the cluster decides how many run: everything ready is queued (--array-limit
+  // throttles each submission), so --jobs only caps attempts in the queue at once.
+  int slots = a.jobs.value_or(
+      a.executor == "slurm"
+          ? kSlurmDefaultSlots
+          : std::max(1, static_cast<int>(cores) / study.execution.threads_per_worker));
   auto worker = find_worker(a.worker);
   SchedulerOptions opt;
   opt.slots = slots;
@@ -72,10 +81,55 @@ int run_command(const RunArgs& a, const std::atomic<bool>& interrupt) {
       return kExitBadStudy;
     }
     exec = std::make_unique<LocalExecutor>(worker);
+  } else if (a.executor == "slurm") {
+    SlurmSettings slurm = study.execution.slurm;
+    const auto& o = a.slurm;
+    if (o.partition) slurm.partition = *o.partition;
+    if (o.time_limit) slurm.time_limit = *o.time_limit;
+    if (o.cpus_per_task) slurm.cpus_per_task = *o.cpus_per_task;
+    if (o.array_limit) slurm.array_limit = *o.array_limit;
+    if (o.signal_lead_s) slurm.signal_lead_s = *o.signal_lead_s;
+    for (const auto& arg : o.sbatch_args) slurm.sbatch_args.push_back(arg);
+    if (!slurm.time_limit.empty()) {
+      try {
+        double limit = parse_slurm_time_s(slurm.time_limit);
+        if (slurm.signal_lead_s >= limit) {
+          spdlog::error(
+              "--signal-lead: {} s is not below the time limit {} ({:.0f} s): every attempt "
+              "would be told to checkpoint as soon as it starts",
+              slurm.signal_lead_s, slurm.time_limit, limit);
+          return kExitError;
+        }
+      } catch (const std::invalid_argument& e) {
+        spdlog::error("--time-limit: {}", e.what());
+        return kExitError;
+      }
+    }
+    if (::access(worker.c_str(), X_OK) != 0) {
+      spdlog::error(
+          "worker {} is not an executable file (pass --worker, a path the compute "
+          "nodes see)",
+          worker.string());
+      return kExitError;
+    }
+    // The same checks as locally, on this host: a bad job fails here, not in the queue.
+    auto problems = preflight_jobs(study, worker, opt.runs_dir / "preflight");
+    if (!problems.empty()) {
+      for (const auto& p : problems) spdlog::error("{}: {}", a.study.string(), p);
+      return kExitBadStudy;
+    }
+    SlurmExecutorOptions so;
+    so.slurm = slurm;
+    so.worker = std::filesystem::absolute(worker);
+    so.script_dir = opt.runs_dir / "slurm";
+    so.name_prefix = "jamlab-" + study.name;
+    so.threads = study.execution.threads_per_worker;
+    if (o.poll_s) so.poll_s = *o.poll_s;
+    exec = std::make_unique<SlurmExecutor>(so, std::make_unique<ProcessRunner>());
   } else if (a.executor == "dry-run") {
     exec = std::make_unique<DryRunExecutor>(worker, std::cout);
   } else {
-    spdlog::error("--executor: '{}': unknown (local or dry-run)", a.executor);
+    spdlog::error("--executor: '{}': unknown (local, slurm or dry-run)", a.executor);
     return kExitError;
   }
   std::unique_ptr<Db> db;

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "exec/slurm_settings.hpp"
+
 namespace jamlab::orch {
 
 // Which results count as jammed in a bisection: the worker's classification by default, or
@@ -59,6 +61,7 @@ struct Execution {
   int threads_per_worker = 1;
   int max_attempts = 3;      // attempts that crash, time out or write a corrupt result
   double timeout_s = 86400;  // per attempt
+  SlurmSettings slurm;       // used by --executor slurm only
 };
 
 struct Study {

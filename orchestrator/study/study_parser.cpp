@@ -6,6 +6,7 @@
 #include <fstream>
 #include <set>
 
+#include "exec/slurm_commands.hpp"
 #include "util/canonical_json.hpp"
 #include "util/json_path.hpp"
 
@@ -170,6 +171,47 @@ std::vector<double> log_spaced(double min, double max, int count) {
   return v;
 }
 
+// execution.slurm: how `--executor slurm` submits (docs/orchestrator.md, Slurm).
+void parse_slurm(Checker& c, const json& j, SlurmSettings& out) {
+  const std::string p = "execution.slurm";
+  c.keys(
+      j, p,
+      {"partition", "time_limit", "cpus_per_task", "sbatch_args", "array_limit", "signal_lead_s"});
+  if (auto v = c.string(j, p, "partition", false)) out.partition = *v;
+  if (auto v = c.string(j, p, "time_limit", false)) {
+    try {
+      parse_slurm_time_s(*v);
+      out.time_limit = *v;
+    } catch (const std::invalid_argument& e) {
+      c.fail(p + ".time_limit", j["time_limit"], e.what());
+    }
+  }
+  if (auto v = c.integer(j, p, "cpus_per_task", false, 1)) out.cpus_per_task = static_cast<int>(*v);
+  if (auto v = c.integer(j, p, "array_limit", false, 0)) out.array_limit = static_cast<int>(*v);
+  if (auto v = c.integer(j, p, "signal_lead_s", false, 0)) out.signal_lead_s = static_cast<int>(*v);
+  if (j.contains("sbatch_args")) {
+    const json& a = j["sbatch_args"];
+    if (!a.is_array()) {
+      c.fail(p + ".sbatch_args", a, "expected an array of strings");
+    } else {
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        if (a[i].is_string())
+          out.sbatch_args.push_back(a[i].get<std::string>());
+        else
+          c.fail(fmt::format("{}.sbatch_args[{}]", p, i), a[i], "expected a string");
+      }
+    }
+  }
+  if (!out.time_limit.empty() && out.signal_lead_s > 0) {
+    double limit = parse_slurm_time_s(out.time_limit);
+    if (out.signal_lead_s >= limit)
+      c.fail(p + ".signal_lead_s", j.value("signal_lead_s", json(out.signal_lead_s)),
+             fmt::format("must be below the time limit ({:.0f} s): the worker would be told to "
+                         "stop as soon as it starts",
+                         limit));
+  }
+}
+
 }  // namespace
 
 Study parse_study(const json& j) {
@@ -197,7 +239,7 @@ Study parse_study(const json& j) {
 
   if (j.contains("execution") && c.object(j["execution"], "execution")) {
     const json& e = j["execution"];
-    c.keys(e, "execution", {"threads_per_worker", "max_attempts", "timeout_s"});
+    c.keys(e, "execution", {"threads_per_worker", "max_attempts", "timeout_s", "slurm"});
     if (auto v = c.integer(e, "execution", "threads_per_worker", false, 1))
       s.execution.threads_per_worker = static_cast<int>(*v);
     if (auto v = c.integer(e, "execution", "max_attempts", false, 1))
@@ -208,6 +250,8 @@ Study parse_study(const json& j) {
       else
         s.execution.timeout_s = *v;
     }
+    if (e.contains("slurm") && c.object(e["slurm"], "execution.slurm"))
+      parse_slurm(c, e["slurm"], s.execution.slurm);
   }
 
   std::set<std::string> names;
