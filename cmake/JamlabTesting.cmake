@@ -1,8 +1,8 @@
-# jamlab_add_test(NAME LABEL <label> SOURCES ... [LIBS ...] [TIMEOUT s])
+# jamlab_add_test(NAME LABEL <label> SOURCES ... [LIBS ...] [TIMEOUT s] [PROPERTIES k v ...])
 # One GoogleTest executable per call; every test case is registered in ctest with the label,
 # so `ctest -L physics` (or unit, orchestrator, reliability, slurm) runs one part alone.
 function(jamlab_add_test name)
-  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 600)
   endif()
@@ -16,7 +16,7 @@ function(jamlab_add_test name)
     JAMLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   gtest_discover_tests(${name}
-    PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+    PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT} ${T_PROPERTIES}
     ENVIRONMENT "JAMLAB_BIN=${CMAKE_BINARY_DIR}/bin"
     DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -17,3 +17,25 @@ add_dependencies(orch_end_to_end_tests jamlab)
 if(TARGET jamlab-worker)
   add_dependencies(orch_end_to_end_tests jamlab-worker)
 endif()
+
+# Against a real single-node Slurm: the slurm_cluster fixture starts one (tools/slurm/start-local)
+# before the first test of the label and stops exactly its processes after the last; without
+# Slurm (or root) the tests skip with the reason start-local wrote. One cluster, one test at
+# a time (RESOURCE_LOCK), so that array throttles and job counts are the test's own.
+set(JAMLAB_SLURM_DIR ${CMAKE_BINARY_DIR}/slurm-cluster)
+add_test(NAME slurm_cluster_start
+  COMMAND ${CMAKE_SOURCE_DIR}/tools/slurm/start-local ${JAMLAB_SLURM_DIR} --or-skip)
+add_test(NAME slurm_cluster_stop COMMAND ${CMAKE_SOURCE_DIR}/tools/slurm/stop-local ${JAMLAB_SLURM_DIR})
+set_tests_properties(slurm_cluster_start PROPERTIES FIXTURES_SETUP slurm_cluster LABELS slurm
+  TIMEOUT 60 RESOURCE_LOCK slurm_cluster)
+set_tests_properties(slurm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm_cluster LABELS slurm
+  TIMEOUT 60 RESOURCE_LOCK slurm_cluster)
+jamlab_add_test(orch_slurm_tests LABEL slurm
+  SOURCES test_slurm.cpp
+  LIBS jamlab_orch TIMEOUT 300
+  PROPERTIES FIXTURES_REQUIRED slurm_cluster RESOURCE_LOCK slurm_cluster)
+target_compile_definitions(orch_slurm_tests PRIVATE JAMLAB_SLURM_DIR="${JAMLAB_SLURM_DIR}")
+add_dependencies(orch_slurm_tests jamlab)
+if(TARGET jamlab-worker)
+  add_dependencies(orch_slurm_tests jamlab-worker)
+endif()

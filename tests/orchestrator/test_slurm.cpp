@@ -1,0 +1,391 @@
+// Against a real single-node Slurm (tools/slurm/start-local, started by the slurm_cluster ctest
+// fixture): submission as throttled arrays, every way an attempt ends (exit 3, scancel, the
+// walltime warning with a resume from the checkpoint), an orchestrator killed and restarted
+// while its jobs run, and the small study giving the same results as the local executor.
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "db/db.hpp"
+#include "exec/slurm_executor.hpp"
+#include "test_support.hpp"
+
+extern char** environ;
+
+namespace jamlab::orch {
+namespace {
+
+namespace fs = std::filesystem;
+using test::bin_dir;
+using test::TempDir;
+using Clock = std::chrono::steady_clock;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Skips the test (with start-local's reason) unless the fixture's cluster is up.
+#define REQUIRE_SLURM()                                                                         \
+  do {                                                                                          \
+    fs::path d = JAMLAB_SLURM_DIR;                                                              \
+    if (fs::exists(d / "unavailable"))                                                          \
+      GTEST_SKIP() << "Slurm unavailable: " << slurp(d / "unavailable");                        \
+    if (!fs::exists(d / "ready"))                                                               \
+      GTEST_SKIP() << "no test cluster in " << d                                                \
+                   << ": run through ctest (fixture slurm_cluster) or tools/slurm/start-local"; \
+    ::setenv("SLURM_CONF", (d / "slurm.conf").c_str(), 1);                                      \
+  } while (0)
+
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+int run(const std::vector<std::string>& args, const fs::path& log) {
+  pid_t pid = spawn(args, log);
+  return pid < 0 ? -1 : wait_exit(pid);
+}
+
+std::string sh(const std::string& cmd) {
+  std::string out;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return out;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  ::pclose(p);
+  return out;
+}
+
+std::string jamlab() {
+  return (bin_dir() / "jamlab").string();
+}
+
+// A worker for the state tests, by protocol.phi: 0.63 unstable (exit 3); 0.67 runs until
+// cancelled in its first attempt; 0.68 waits for the walltime warning, checkpoints and exits 5,
+// and finishes at once when started from the checkpoint; others converge after a moment.
+const char* kStateWorker = R"(#!/bin/bash
+[ "$1" = validate ] && exit 0
+job=$2; out=$4
+phi=$(sed -n 's/.*"phi": *\([0-9.eE+-]*\).*/\1/p' "$job" | head -n 1)
+result() { printf '{"status": "%s", "classification": "jammed", "phi": %s, "pressure": 1, "z": 6, "steps": %s}\n' "$1" "$phi" "$2" > "$out/result.json.tmp"; mv "$out/result.json.tmp" "$out/result.json"; }
+case "$phi" in
+  0.63) printf '{"status": "unstable", "message": "overlap"}\n' > "$out/result.json"; exit 3 ;;
+  0.67) trap '' USR1; case "$out" in */attempt-1) sleep 300 ;; esac ;;
+  0.68)
+    if grep -q '"kind": "checkpoint"' "$job"; then
+      grep -q 'checkpoint-yield.bin' "$job" || exit 4
+      result converged 7; exit 0
+    fi
+    trap 'echo ckpt > "$out/checkpoint-yield.bin"; result yielded 5; exit 5' USR1
+    for i in $(seq 300); do sleep 0.5; done
+    exit 4 ;;
+esac
+sleep "${STATE_WORKER_SLEEP:-0.3}"
+result converged 10
+)";
+
+fs::path write_worker(const TempDir& dir) {
+  fs::path w = dir / "worker.sh";
+  std::ofstream(w) << kStateWorker;
+  fs::permissions(w, fs::perms::owner_all);
+  return w;
+}
+
+fs::path write_study(const TempDir& dir, const std::string& name, const std::string& phis,
+                     const std::string& slurm) {
+  fs::path s = dir / (name + ".json");
+  std::ofstream(s) << fmt::format(R"({{
+  "name": "{}", "seed": 3,
+  "base": {{"scene": {{"n": 64}}, "protocol": {{"rate": 0.01}}}},
+  "execution": {{"max_attempts": 2, "timeout_s": 600, "slurm": {}}},
+  "stages": [{{"name": "grid", "kind": "grid", "axes": {{"protocol.phi": [{}]}}}}]}})",
+                                  name, slurm, phis);
+  return s;
+}
+
+struct AttemptRow {
+  double phi;
+  int number;
+  std::string state, reason, external_id, resume_from;
+  std::optional<std::int64_t> array_index;
+};
+
+std::vector<AttemptRow> attempts(const fs::path& db_file) {
+  Db db(db_file);
+  Statement q(db,
+              "SELECT json_extract(j.spec, '$.protocol.phi'), a.number, a.state, a.reason, "
+              "a.external_id, a.resume_from, a.array_index FROM attempts a JOIN jobs j ON "
+              "j.id=a.job_id ORDER BY 1, 2");
+  std::vector<AttemptRow> out;
+  while (q.step())
+    out.push_back({q.real(0), static_cast<int>(q.int64(1)), q.text(2), q.opt_text(3).value_or(""),
+                   q.opt_text(4).value_or(""), q.opt_text(5).value_or(""), q.opt_int64(6)});
+  return out;
+}
+
+std::string dump(const std::vector<AttemptRow>& rows) {
+  std::string s;
+  for (const auto& r : rows)
+    s += fmt::format("phi {} #{} {} {} ext={} idx={} resume={}\n", r.phi, r.number, r.state,
+                     r.reason, r.external_id, r.array_index ? std::to_string(*r.array_index) : "-",
+                     r.resume_from);
+  return s;
+}
+
+TEST(Slurm, SubmitsReadyJobsAsOneThrottledArray) {
+  REQUIRE_SLURM();
+  TempDir dir;
+  SlurmExecutorOptions o;
+  o.worker = write_worker(dir);
+  o.script_dir = dir / "slurm";
+  o.poll_s = 0.2;
+  o.slurm.array_limit = 2;
+  ::setenv("STATE_WORKER_SLEEP", "2", 1);
+  SlurmExecutor exec(o, std::make_unique<ProcessRunner>());
+  for (int i = 1; i <= 5; ++i) {
+    LaunchRequest r;
+    r.attempt_id = i;
+    r.work_dir = dir / fmt::format("a{}", i);
+    r.job_file = r.work_dir / "job.json";
+    fs::create_directories(r.work_dir);
+    std::ofstream(r.job_file) << R"({"protocol": {"phi": 0.6}})";
+    exec.launch(r);
+  }
+  auto launched = exec.flush();
+  ASSERT_EQ(launched.size(), 5u);
+  ASSERT_EQ(exec.submissions.size(), 1u);  // one sbatch for all five
+  std::string job =
+      launched[0].second.external_id.substr(0, launched[0].second.external_id.find('_'));
+  for (int i = 0; i < 5; ++i)
+    EXPECT_EQ(launched[i].second.external_id, fmt::format("{}_{}", job, i));
+  EXPECT_NE(sh("scontrol show job -o " + job).find("ArrayTaskThrottle=2"), std::string::npos);
+  std::set<std::int64_t> done;
+  int most_running = 0;
+  auto deadline = Clock::now() + std::chrono::seconds(90);
+  while (done.size() < 5 && Clock::now() < deadline) {
+    std::string running = sh("squeue -h -t running -j " + job + " -o %i");
+    most_running =
+        std::max(most_running, static_cast<int>(std::count(running.begin(), running.end(), '\n')));
+    for (const auto& c : exec.wait(std::chrono::milliseconds(200))) {
+      EXPECT_EQ(c.batch_state, "COMPLETED") << c.message;
+      EXPECT_EQ(c.exit_code, 0) << c.message;
+      done.insert(c.attempt_id);
+    }
+  }
+  ::unsetenv("STATE_WORKER_SLEEP");
+  EXPECT_EQ(done.size(), 5u);
+  EXPECT_LE(most_running, 2);  // the %2 throttle
+  EXPECT_EQ(most_running, 2);  // and the node runs two at once
+  for (int i = 1; i <= 5; ++i) EXPECT_TRUE(fs::exists(dir / fmt::format("a{}/result.json", i)));
+}
+
+// Exit 3 (unstable: failed, not retried), scancel (CANCELLED: failed with the state as the
+// reason, retried and then done), plain success.
+TEST(Slurm, TerminalStatesMapToAttemptStates) {
+  REQUIRE_SLURM();
+  TempDir dir;
+  auto worker = write_worker(dir);
+  auto study = write_study(dir, "states", "0.60, 0.63, 0.67", R"({"array_limit": 3})");
+  fs::path db = dir / "s.db";
+  pid_t pid = spawn({jamlab(), "run", study.string(), "--db", db.string(), "--executor", "slurm",
+                     "--worker", worker.string(), "--slurm-poll", "0.3"},
+                    dir / "log");
+  ASSERT_GT(pid, 0);
+  // Cancel phi 0.67's first attempt once it runs.
+  bool cancelled = false;
+  auto deadline = Clock::now() + std::chrono::seconds(60);
+  while (!cancelled && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    if (!fs::exists(db)) continue;
+    for (const auto& a : attempts(db)) {
+      if (a.phi == 0.67 && a.number == 1 && !a.external_id.empty() &&
+          sh("squeue -h -t running -j " + a.external_id + " -o %T").find("RUNNING") !=
+              std::string::npos) {
+        sh("scancel " + a.external_id);
+        cancelled = true;
+      }
+    }
+  }
+  int rc = wait_exit(pid);
+  ASSERT_TRUE(cancelled) << slurp(dir / "log");
+  EXPECT_EQ(rc, 4) << slurp(dir / "log");  // finished, with the unstable job failed
+  auto rows = attempts(db);
+  ASSERT_EQ(rows.size(), 4u) << dump(rows);
+  EXPECT_EQ(rows[0].state, "succeeded") << dump(rows);
+  EXPECT_EQ(rows[1].state, "failed");
+  EXPECT_EQ(rows[1].reason, "unstable");  // the worker contract's exit 3: not retried
+  EXPECT_EQ(rows[2].state, "failed");
+  EXPECT_EQ(rows[2].reason, "CANCELLED") << dump(rows);
+  EXPECT_EQ(rows[3].state, "succeeded") << dump(rows);
+  for (const auto& r : rows) {
+    EXPECT_FALSE(r.external_id.empty()) << dump(rows);
+  }
+  // The first three went out together as an array.
+  EXPECT_TRUE(rows[0].array_index && rows[1].array_index && rows[2].array_index) << dump(rows);
+}
+
+// --time-limit 1 minute with the warning 55 s before it: Slurm sends USR1 (within its 30 s
+// time-limit check), the batch shell forwards it, the worker checkpoints and exits 5; the
+// attempt is yielded, and the next one starts from checkpoint-yield.bin.
+TEST(Slurm, WalltimeWarningYieldsAndResumesFromCheckpoint) {
+  REQUIRE_SLURM();
+  TempDir dir;
+  auto worker = write_worker(dir);
+  auto study = write_study(dir, "walltime", "0.68", R"({"time_limit": "1", "signal_lead_s": 55})");
+  fs::path db = dir / "w.db";
+  auto t0 = Clock::now();
+  int rc = run({jamlab(), "run", study.string(), "--db", db.string(), "--executor", "slurm",
+                "--worker", worker.string(), "--slurm-poll", "0.3"},
+               dir / "log");
+  double took = std::chrono::duration<double>(Clock::now() - t0).count();
+  EXPECT_EQ(rc, 0) << slurp(dir / "log");
+  auto rows = attempts(db);
+  ASSERT_EQ(rows.size(), 2u) << dump(rows) << slurp(dir / "log");
+  EXPECT_EQ(rows[0].state, "yielded") << dump(rows);
+  EXPECT_EQ(rows[0].reason, "yielded");
+  EXPECT_EQ(rows[1].state, "succeeded") << dump(rows);
+  EXPECT_NE(rows[1].resume_from.find("attempt-1/checkpoint-yield.bin"), std::string::npos)
+      << dump(rows);
+  Db d(db);
+  Statement q(d, "SELECT failures, state FROM jobs");
+  ASSERT_TRUE(q.step());
+  EXPECT_EQ(q.int64(0), 0);  // a yield is not a failure
+  std::cout << "walltime round trip: " << took << " s\n";
+}
+
+// Killed with SIGKILL while its array runs, restarted: it re-attaches to the recorded job ids,
+// submits nothing twice, and ingests every result.
+TEST(Slurm, KilledOrchestratorReattachesWithoutDuplicates) {
+  REQUIRE_SLURM();
+  TempDir dir;
+  auto worker = write_worker(dir);
+  auto study =
+      write_study(dir, "restart", "0.60, 0.61, 0.62, 0.64, 0.65, 0.66", R"({"array_limit": 2})");
+  fs::path db = dir / "r.db";
+  ::setenv("STATE_WORKER_SLEEP", "2", 1);
+  std::vector<std::string> cmd = {jamlab(),        "run",          study.string(), "--db",
+                                  db.string(),     "--executor",   "slurm",        "--worker",
+                                  worker.string(), "--slurm-poll", "0.3"};
+  pid_t pid = spawn(cmd, dir / "log1");
+  ASSERT_GT(pid, 0);
+  bool killed = false;
+  auto deadline = Clock::now() + std::chrono::seconds(60);
+  while (Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    if (!fs::exists(db)) continue;
+    auto rows = attempts(db);
+    int submitted = 0, ended = 0;
+    for (const auto& r : rows) {
+      submitted += !r.external_id.empty();
+      ended += r.state != "running";
+    }
+    if (rows.size() == 6 && submitted == 6 && ended >= 1 && ended < 6) {
+      ::kill(pid, SIGKILL);
+      killed = true;
+      break;
+    }
+  }
+  EXPECT_EQ(wait_exit(pid), 128 + SIGKILL);
+  ASSERT_TRUE(killed) << slurp(dir / "log1");
+  int rc = run(cmd, dir / "log2");
+  ::unsetenv("STATE_WORKER_SLEEP");
+  EXPECT_EQ(rc, 0) << slurp(dir / "log2");
+  auto rows = attempts(db);
+  EXPECT_EQ(rows.size(), 6u) << dump(rows);  // one attempt per job: nothing submitted twice
+  std::set<std::string> arrays;
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.state, "succeeded") << dump(rows);
+    arrays.insert(r.external_id.substr(0, r.external_id.find('_')));
+  }
+  EXPECT_EQ(arrays.size(), 1u) << dump(rows);  // all six in the first session's one array
+  Db d(db);
+  Statement q(d,
+              "SELECT (SELECT COUNT(*) FROM results), (SELECT COUNT(*) FROM events WHERE "
+              "kind='attempt.reattached')");
+  q.step();
+  EXPECT_EQ(q.int64(0), 6);
+  EXPECT_GE(q.int64(1), 1);
+  EXPECT_NE(slurp(dir / "log2").find("re-attached"), std::string::npos) << slurp(dir / "log2");
+}
+
+std::string fingerprint(const fs::path& file) {
+  Db db(file);
+  std::string out;
+  auto add = [&](const std::string& sql) {
+    Statement q(db, sql);
+    while (q.step()) {
+      for (int i = 0; i < q.columns(); ++i) out += q.text(i) + "|";
+      out += "\n";
+    }
+  };
+  add("SELECT json_remove(j.spec, '$.protocol.start.path') AS s, j.state, r.status,"
+      " r.classification, r.phi, r.pressure, r.z, r.steps"
+      " FROM jobs j LEFT JOIN results r ON r.job_id=j.id ORDER BY s");
+  add("SELECT h.hash, b.status, b.lo, b.hi, b.phi_c, b.probes FROM bisections b"
+      " JOIN histories h ON h.id=b.history_id ORDER BY h.hash");
+  return out;
+}
+
+TEST(Slurm, SmallStudyEqualsLocalExecutor) {
+  REQUIRE_SLURM();
+  fs::path worker = bin_dir() / "jamlab-worker";
+  if (!fs::exists(worker)) GTEST_SKIP() << worker << " does not exist (build jamlab-worker)";
+  TempDir dir;
+  std::string study = (test::source_dir() / "studies/slurm_smoke.json").string();
+  auto t0 = Clock::now();
+  ASSERT_EQ(run({jamlab(), "run", study, "--db", (dir / "local.db").string(), "--jobs", "2"},
+                dir / "local.log"),
+            0)
+      << slurp(dir / "local.log");
+  auto t1 = Clock::now();
+  ASSERT_EQ(run({jamlab(), "run", study, "--db", (dir / "slurm.db").string(), "--executor", "slurm",
+                 "--slurm-poll", "0.3"},
+                dir / "slurm.log"),
+            0)
+      << slurp(dir / "slurm.log");
+  auto t2 = Clock::now();
+  std::string local = fingerprint(dir / "local.db");
+  EXPECT_FALSE(local.empty());
+  EXPECT_EQ(fingerprint(dir / "slurm.db"), local);
+  Db d(dir / "slurm.db");
+  Statement q(d,
+              "SELECT COUNT(*), COUNT(DISTINCT substr(external_id, 1, instr(external_id || '_', "
+              "'_') - 1)), MAX(array_index) + 1 FROM attempts WHERE executor='slurm'");
+  q.step();
+  std::cout << fmt::format(
+      "local {:.1f} s, slurm {:.1f} s: {} attempts in {} submissions, "
+      "largest array {}\n",
+      std::chrono::duration<double>(t1 - t0).count(),
+      std::chrono::duration<double>(t2 - t1).count(), q.int64(0), q.int64(1),
+      q.opt_int64(2).value_or(1));
+}
+
+}  // namespace
+}  // namespace jamlab::orch
