@@ -335,6 +335,78 @@ TEST(Slurm, KilledOrchestratorReattachesWithoutDuplicates) {
   EXPECT_NE(slurp(dir / "log2").find("re-attached"), std::string::npos) << slurp(dir / "log2");
 }
 
+// The real worker: USR1 through the batch shell (as the walltime warning would send it, here
+// with scancel --batch --signal so that it comes mid-compression), a checkpoint, exit 5, and a
+// second attempt from checkpoint-yield.bin that ends bit for bit where the local, uninterrupted
+// run ends, its steps adding up to the uninterrupted count.
+TEST(Slurm, RealWorkerYieldsAndResumesExactly) {
+  REQUIRE_SLURM();
+  fs::path worker = bin_dir() / "jamlab-worker";
+  if (!fs::exists(worker)) GTEST_SKIP() << worker << " does not exist (build jamlab-worker)";
+  TempDir dir;
+  fs::path study = dir / "resume.json";
+  std::ofstream(study) << R"({"name": "resume", "seed": 5,
+    "base": {"scene": {"n": 64, "material": "silicone_droplets", "force_law": "emulsion_linear",
+                       "friction": 0},
+             "protocol": {"rate": 0.0002}},
+    "execution": {"max_attempts": 1},
+    "stages": [{"name": "one", "kind": "grid", "axes": {"protocol.phi": [0.66]}}]})";
+  ASSERT_EQ(run({jamlab(), "run", study.string(), "--db", (dir / "local.db").string()},
+                dir / "local.log"),
+            0)
+      << slurp(dir / "local.log");
+  fs::path db = dir / "slurm.db";
+  pid_t pid = spawn({jamlab(), "run", study.string(), "--db", db.string(), "--executor", "slurm",
+                     "--slurm-poll", "0.3"},
+                    dir / "slurm.log");
+  ASSERT_GT(pid, 0);
+  bool signalled = false;
+  auto deadline = Clock::now() + std::chrono::seconds(60);
+  while (!signalled && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    if (!fs::exists(db)) continue;
+    for (const auto& a : attempts(db)) {
+      // thermo.csv exists once the worker runs its job, after it set up its USR1 handler.
+      Db d(db);
+      Statement w(d, "SELECT work_dir FROM attempts WHERE number=1");
+      if (a.number != 1 || a.external_id.empty() || !w.step() ||
+          !fs::exists(fs::path(w.text(0)) / "thermo.csv"))
+        continue;
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      sh("scancel --batch --signal=USR1 " + a.external_id);
+      signalled = true;
+    }
+  }
+  int rc = wait_exit(pid);
+  ASSERT_TRUE(signalled) << slurp(dir / "slurm.log");
+  ASSERT_EQ(rc, 0) << slurp(dir / "slurm.log");
+  auto rows = attempts(db);
+  ASSERT_EQ(rows.size(), 2u) << dump(rows) << slurp(dir / "slurm.log");
+  EXPECT_EQ(rows[0].state, "yielded") << dump(rows);
+  EXPECT_EQ(rows[1].state, "succeeded") << dump(rows);
+  EXPECT_NE(rows[1].resume_from.find("attempt-1/checkpoint-yield.bin"), std::string::npos);
+  auto one = [](const fs::path& f, const std::string& sql) {
+    Db d(f);
+    Statement q(d, sql);
+    q.step();
+    return q.text(0);
+  };
+  const std::string final_state =
+      "SELECT printf('%.17g %.17g %.17g %s', phi, pressure, z, "
+      "classification) FROM results";
+  EXPECT_EQ(one(db, final_state), one(dir / "local.db", final_state));
+  Db d(db);
+  Statement w(d, "SELECT work_dir FROM attempts WHERE number=1");
+  ASSERT_TRUE(w.step());
+  auto yielded = nlohmann::json::parse(slurp(fs::path(w.text(0)) / "result.json"));
+  EXPECT_EQ(yielded["status"], "yielded");
+  std::int64_t first = yielded["steps"].get<std::int64_t>();
+  std::int64_t rest = std::stoll(one(db, "SELECT steps FROM results"));
+  EXPECT_GT(first, 0);
+  EXPECT_EQ(first + rest, std::stoll(one(dir / "local.db", "SELECT steps FROM results")));
+  std::cout << fmt::format("yielded after {} steps, resumed for {} more\n", first, rest);
+}
+
 std::string fingerprint(const fs::path& file) {
   Db db(file);
   std::string out;
