@@ -160,6 +160,9 @@ int run_command(const RunArgs& a, const std::atomic<bool>& interrupt) {
   } catch (const DatabaseBusy& e) {
     spdlog::error("{}", e.what());
     return kExitRefused;
+  } catch (const ExecutorMismatch& e) {
+    spdlog::error("{}", e.what());
+    return kExitRefused;
   }
 }
 

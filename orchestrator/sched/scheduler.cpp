@@ -95,6 +95,14 @@ void Scheduler::finish_attempt(std::int64_t attempt_id, std::int64_t job_id, con
 
 void Scheduler::recover() {
   Transaction tx(db_);
+  if (executor_.executes())
+    for (const auto& a : store_.running_attempts())
+      if (!a.record.external_id.empty() && a.record.executor != executor_.name())
+        throw ExecutorMismatch(fmt::format(
+            "attempt {} of job {} is {} job {}: continue with --executor {} (or cancel that job "
+            "there and run with --executor {} to have it re-queued)",
+            a.record.number, a.record.job_hash.substr(0, 12), a.record.executor,
+            a.record.external_id, a.record.executor, a.record.executor));
   for (const auto& a : store_.running_attempts()) {
     AttemptRecord rec = a.record;
     rec.timeout_s = study_.execution.timeout_s;

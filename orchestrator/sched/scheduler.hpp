@@ -48,6 +48,13 @@ class DatabaseBusy : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Attempts on record run under another executor (Slurm jobs, seen from --executor local):
+// resolving them here would requeue jobs that still run there.
+class ExecutorMismatch : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class Scheduler {
  public:
   Scheduler(Db& db, const Study& study, Executor& executor, SchedulerOptions options);

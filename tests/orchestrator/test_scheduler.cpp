@@ -372,6 +372,28 @@ TEST(Scheduler, CorruptResultIsNeverIngested) {
             h.scalar("SELECT id FROM attempts WHERE number=2"));
 }
 
+// A Slurm job on record is not "lost" to a local run: that would run the job twice.
+TEST(Scheduler, AttemptsOfAnotherBatchExecutorAreNotRequeued) {
+  Harness h(grid_study({0.6}, {0.01}));
+  FakeExecutor first(test::fake_ok);
+  h.run(first);
+  // As a dead orchestrator would leave it: an attempt running on Slurm.
+  Statement(*h.db,
+            "INSERT INTO attempts(job_id, number, executor, external_id, work_dir, state,"
+            " started_at, heartbeat_at) SELECT id, 2, 'slurm', '12_0', '/nowhere', 'running',"
+            " '2026-01-01T00:00:00Z', '2026-01-01T00:00:00Z' FROM jobs")
+      .run();
+  FakeExecutor again(test::fake_ok);
+  try {
+    h.run(again);
+    ADD_FAILURE() << "expected ExecutorMismatch";
+  } catch (const ExecutorMismatch& e) {
+    EXPECT_NE(std::string(e.what()).find("--executor slurm"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM attempts WHERE state='running'"), 1);
+  EXPECT_TRUE(again.launched.empty());
+}
+
 TEST(Scheduler, TimedOutAttemptsAreKilledAndRetried) {
   json s = grid_study({0.6}, {0.01});
   s["execution"]["timeout_s"] = 3;
