@@ -66,7 +66,7 @@ class Executor {
   virtual std::string name() const = 0;
   virtual LaunchInfo launch(const LaunchRequest& request) = 0;
   // Submits what launch() deferred, together (one Slurm job array); returns each attempt's
-  // launch. Attempts whose submission failed are reported by the next wait().
+  // launch. Throws when the batch system refuses the submission.
   virtual std::vector<std::pair<std::int64_t, LaunchInfo>> flush() { return {}; }
   // Waits up to `timeout` for attempts to finish; returns those that did (maybe none).
   virtual std::vector<Completion> wait(std::chrono::milliseconds timeout) = 0;

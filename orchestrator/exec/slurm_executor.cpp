@@ -67,7 +67,6 @@ std::vector<std::pair<std::int64_t, LaunchInfo>> SlurmExecutor::flush() {
   s.time_limit = opt_.slurm.time_limit;
   s.extra = opt_.slurm.sbatch_args;
   auto argv = sbatch_argv(s);
-  std::string failure;
   try {
     write_file_atomically(manifest, manifest_text(lines));
     write_file_atomically(
@@ -78,12 +77,17 @@ std::vector<std::pair<std::int64_t, LaunchInfo>> SlurmExecutor::flush() {
       write_file_atomically(batch[i].work_dir / kSubmissionFile,
                             fmt::format("{} {}\n", name, array ? std::to_string(i) : "-"));
   } catch (const std::exception& e) {
-    failure = fmt::format("cannot write the batch script: {}", e.what());
+    throw SlurmSubmitError(
+        fmt::format("cannot write the batch script {}: {}", script.string(), e.what()));
   }
+  // A refused sbatch is the cluster's problem (a wrong partition, slurmctld down), not the
+  // jobs': failing them would use up their attempts. A few tries, then the orchestrator stops;
+  // the attempts it leaves are found unsubmitted on restart and re-queued without counting.
   std::string job_id;
-  if (failure.empty()) {
+  for (int attempt = 1; job_id.empty(); ++attempt) {
     submissions.push_back(argv);
     CommandResult r = runner_->run(argv);
+    std::string failure;
     if (r.exit_code != 0) {
       failure = fmt::format("sbatch failed (exit {}): {}", r.exit_code, first_line(r.err + r.out));
     } else {
@@ -93,17 +97,16 @@ std::vector<std::pair<std::int64_t, LaunchInfo>> SlurmExecutor::flush() {
         failure = e.what();
       }
     }
-  }
-  if (!failure.empty()) {
-    spdlog::error("{} ({})", failure, shell_quote(argv));
-    for (const auto& r : batch) {
-      Completion c;
-      c.attempt_id = r.attempt_id;
-      c.batch_state = "SUBMIT_FAILED";
-      c.message = failure;
-      ready_.push_back(c);
+    if (!job_id.empty()) break;
+    // sbatch may have timed out after slurmctld took the job: the unique name tells.
+    if (auto found = job_named(name)) {
+      job_id = *found;
+      break;
     }
-    return out;
+    if (attempt >= opt_.submit_tries)
+      throw SlurmSubmitError(fmt::format("{} ({} tries; {})", failure, attempt, shell_quote(argv)));
+    spdlog::warn("{}; trying again in {:.0f} s", failure, opt_.submit_retry_s * attempt);
+    std::this_thread::sleep_for(std::chrono::duration<double>(opt_.submit_retry_s * attempt));
   }
   spdlog::info("submitted {} attempt(s) as Slurm job {}{}", batch.size(), job_id,
                array && s.array_limit > 0 ? fmt::format(" (array, {} at once)", s.array_limit)
@@ -225,11 +228,6 @@ std::vector<Completion> SlurmExecutor::poll() {
 }
 
 std::vector<Completion> SlurmExecutor::wait(std::chrono::milliseconds timeout) {
-  if (!ready_.empty()) {
-    std::vector<Completion> out;
-    out.swap(ready_);
-    return out;
-  }
   auto until = std::chrono::steady_clock::now() + timeout;
   while (true) {
     if (tasks_.empty()) return {};
@@ -267,13 +265,9 @@ Reattach SlurmExecutor::reattach(const AttemptRecord& a) {
   std::ifstream in(a.work_dir / kSubmissionFile);
   std::string job_name, index_text;
   if (!(in >> job_name >> index_text)) return Reattach::gone;
-  CommandResult r = runner_->run({"squeue", "-h", "-t", "all", "--name=" + job_name, "-o", "%F"});
-  std::string job_id = first_line(r.out);
-  while (!job_id.empty() && std::isspace(static_cast<unsigned char>(job_id.back())))
-    job_id.pop_back();
-  if (r.exit_code != 0 || job_id.empty() ||
-      job_id.find_first_not_of("0123456789") != std::string::npos)
-    return Reattach::gone;
+  auto found = job_named(job_name);
+  if (!found) return Reattach::gone;
+  std::string job_id = *found;
   std::optional<int> index;
   if (index_text != "-") index = std::stoi(index_text);
   tasks_[a.attempt_id] = Task{a.work_dir, job_id, index, "", 0};
@@ -283,6 +277,18 @@ Reattach SlurmExecutor::reattach(const AttemptRecord& a) {
   info.array_index = index;
   found_[a.attempt_id] = info;
   return Reattach::adopted;
+}
+
+std::optional<std::string> SlurmExecutor::job_named(const std::string& job_name) {
+  // %F: the array job id (the job id for a job submitted alone).
+  CommandResult r = runner_->run({"squeue", "-h", "-t", "all", "--name=" + job_name, "-o", "%F"});
+  std::string job_id = first_line(r.out);
+  while (!job_id.empty() && std::isspace(static_cast<unsigned char>(job_id.back())))
+    job_id.pop_back();
+  if (r.exit_code != 0 || job_id.empty() ||
+      job_id.find_first_not_of("0123456789") != std::string::npos)
+    return std::nullopt;
+  return job_id;
 }
 
 std::optional<LaunchInfo> SlurmExecutor::found_launch(std::int64_t attempt_id) const {

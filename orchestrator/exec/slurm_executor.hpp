@@ -6,6 +6,7 @@
 // must be on a file system the compute nodes share with this host.
 #include <map>
 #include <memory>
+#include <stdexcept>
 
 #include "exec/command_runner.hpp"
 #include "exec/executor.hpp"
@@ -24,6 +25,14 @@ struct SlurmExecutorOptions {
   // A job that no Slurm command knows any more and that left no result is failed as
   // "unknown" after this long [s] (a result file may lag on a shared file system).
   double unknown_timeout_s = 300;
+  int submit_tries = 3;       // sbatch calls before giving up
+  double submit_retry_s = 2;  // waits 1x, 2x, ... this between them [s]
+};
+
+// sbatch refused a submission every time (or the batch script could not be written).
+class SlurmSubmitError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 class SlurmExecutor : public Executor {
@@ -50,6 +59,8 @@ class SlurmExecutor : public Executor {
     double unknown_since = 0;  // 0: Slurm knows it
   };
   std::vector<Completion> poll();
+  // The job (array) id of the job with this name (names are unique per submission).
+  std::optional<std::string> job_named(const std::string& job_name);
   // Records for the given jobs from scontrol, then sacct, then sacct -c.
   std::vector<SlurmJobRecord> query(const std::vector<std::string>& job_ids,
                                     const std::vector<std::string>& raw_ids);
@@ -57,7 +68,6 @@ class SlurmExecutor : public Executor {
   std::unique_ptr<CommandRunner> runner_;
   std::vector<LaunchRequest> queued_;
   std::map<std::int64_t, Task> tasks_;
-  std::vector<Completion> ready_;  // submissions that failed
   std::map<std::int64_t, LaunchInfo> found_;
   double last_poll_ = 0;
   int batches_ = 0;

@@ -335,6 +335,33 @@ TEST(Slurm, KilledOrchestratorReattachesWithoutDuplicates) {
   EXPECT_NE(slurp(dir / "log2").find("re-attached"), std::string::npos) << slurp(dir / "log2");
 }
 
+// sbatch refuses a partition that does not exist: jamlab stops (exit 1) instead of failing
+// the jobs, and the next run re-queues those attempts without counting them.
+TEST(Slurm, RefusedSubmissionStopsWithoutUsingUpAttempts) {
+  REQUIRE_SLURM();
+  TempDir dir;
+  auto worker = write_worker(dir);
+  auto study = write_study(dir, "refused", "0.60, 0.61", "{}");
+  fs::path db = dir / "p.db";
+  std::vector<std::string> cmd = {jamlab(),        "run",          study.string(), "--db",
+                                  db.string(),     "--executor",   "slurm",        "--worker",
+                                  worker.string(), "--slurm-poll", "0.3"};
+  auto bad = cmd;
+  bad.push_back("--partition=nosuch");
+  EXPECT_EQ(run(bad, dir / "log1"), 1) << slurp(dir / "log1");
+  EXPECT_NE(slurp(dir / "log1").find("invalid partition"), std::string::npos)
+      << slurp(dir / "log1");
+  EXPECT_EQ(run(cmd, dir / "log2"), 0) << slurp(dir / "log2");
+  auto rows = attempts(db);
+  ASSERT_EQ(rows.size(), 4u) << dump(rows);
+  for (const auto& r : rows) EXPECT_EQ(r.state, r.number == 1 ? "lost" : "succeeded") << dump(rows);
+  Db d(db);
+  Statement q(d, "SELECT SUM(failures), SUM(state='done') FROM jobs");
+  q.step();
+  EXPECT_EQ(q.int64(0), 0);
+  EXPECT_EQ(q.int64(1), 2);
+}
+
 // The real worker: USR1 through the batch shell (as the walltime warning would send it, here
 // with scancel --batch --signal so that it comes mid-compression), a checkpoint, exit 5, and a
 // second attempt from checkpoint-yield.bin that ends bit for bit where the local, uninterrupted

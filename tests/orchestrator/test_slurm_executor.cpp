@@ -40,6 +40,7 @@ struct Fixture {
     o.script_dir = dir / "slurm";
     o.poll_s = 0;
     o.unknown_timeout_s = 0;
+    o.submit_retry_s = 0;
     o.slurm.array_limit = array_limit;
     o.slurm.partition = "short";
     exec = std::make_unique<SlurmExecutor>(o, std::move(r));
@@ -148,15 +149,30 @@ TEST(SlurmExecutorScripted, SubmissionNeverRecordedIsFoundByName) {
   EXPECT_EQ(f.exec->reattach(rec), Reattach::gone);
 }
 
-TEST(SlurmExecutorScripted, FailedSubmissionIsReportedNotThrown) {
+TEST(SlurmExecutorScripted, RefusedSubmissionIsTriedAgainThenStops) {
   Fixture f;
   f.runner->answers["sbatch"] = {{1, "", "sbatch: error: invalid partition specified: short"}};
+  f.runner->answers["squeue"] = {{0, "", ""}};  // and it did not go in
   f.exec->launch(f.request(1));
-  EXPECT_TRUE(f.exec->flush().empty());
-  auto done = f.exec->wait(std::chrono::milliseconds(0));
-  ASSERT_EQ(done.size(), 1u);
-  EXPECT_EQ(done[0].batch_state, "SUBMIT_FAILED");
-  EXPECT_NE(done[0].message.find("invalid partition"), std::string::npos);
+  try {
+    f.exec->flush();
+    ADD_FAILURE() << "expected SlurmSubmitError";
+  } catch (const SlurmSubmitError& e) {
+    EXPECT_NE(std::string(e.what()).find("invalid partition"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(f.exec->submissions.size(), 3u);
+}
+
+TEST(SlurmExecutorScripted, SbatchThatTimedOutAfterSubmittingIsNotRepeated) {
+  Fixture f;
+  f.runner->answers["sbatch"] = {{124, "", ""}};
+  f.runner->answers["squeue"] = {{0, "301\n", ""}};
+  f.exec->launch(f.request(1));
+  f.exec->launch(f.request(2));
+  auto launched = f.exec->flush();
+  ASSERT_EQ(launched.size(), 2u);
+  EXPECT_EQ(launched[1].second.external_id, "301_1");
+  EXPECT_EQ(f.exec->submissions.size(), 1u);
 }
 
 }  // namespace
