@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
   run_cmd
       ->add_option("--signal-lead", run.slurm.signal_lead_s,
                    "seconds before the time limit the worker is told to checkpoint (USR1)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 65535));
   run_cmd->add_option("--slurm-poll", run.slurm.poll_s, "seconds between Slurm queries")
       ->check(CLI::PositiveNumber);
   std::string worker, runs_dir;

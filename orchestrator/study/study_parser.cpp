@@ -188,7 +188,12 @@ void parse_slurm(Checker& c, const json& j, SlurmSettings& out) {
   }
   if (auto v = c.integer(j, p, "cpus_per_task", false, 1)) out.cpus_per_task = static_cast<int>(*v);
   if (auto v = c.integer(j, p, "array_limit", false, 0)) out.array_limit = static_cast<int>(*v);
-  if (auto v = c.integer(j, p, "signal_lead_s", false, 0)) out.signal_lead_s = static_cast<int>(*v);
+  if (auto v = c.integer(j, p, "signal_lead_s", false, 0)) {
+    if (*v > 65535)  // sbatch --signal takes at most 0xffff seconds
+      c.fail(p + ".signal_lead_s", j["signal_lead_s"], "must be at most 65535 (sbatch --signal)");
+    else
+      out.signal_lead_s = static_cast<int>(*v);
+  }
   if (j.contains("sbatch_args")) {
     const json& a = j["sbatch_args"];
     if (!a.is_array()) {

@@ -52,6 +52,26 @@ TEST(StudyValidation, ShippedStudiesAreValid) {
     }
 }
 
+TEST(StudyValidation, SlurmOptions) {
+  json s = valid();
+  s["execution"]["slurm"] = {{"partition", "short"}, {"time_limit", "2:00:00"},
+                             {"cpus_per_task", 4},   {"sbatch_args", {"--account=phys"}},
+                             {"array_limit", 10},    {"signal_lead_s", 300}};
+  Study st = parse_study(s);
+  EXPECT_EQ(st.execution.slurm.partition, "short");
+  EXPECT_EQ(st.execution.slurm.cpus_per_task, 4);
+  EXPECT_EQ(st.execution.slurm.sbatch_args, std::vector<std::string>{"--account=phys"});
+  EXPECT_EQ(st.execution.slurm.array_limit, 10);
+  s["execution"]["slurm"] = {{"time_limit", "two hours"}};
+  expect_problem(s, {"execution.slurm.time_limit", "two hours"});
+  s["execution"]["slurm"] = {{"time_limit", "1"}, {"signal_lead_s", 90}};
+  expect_problem(s, {"execution.slurm.signal_lead_s", "90", "below the time limit (60 s)"});
+  s["execution"]["slurm"] = {{"queue", "short"}};
+  expect_problem(s, {"execution.slurm.queue", "unknown key"});
+  s["execution"]["slurm"] = {{"sbatch_args", {"--exclusive", 3}}};
+  expect_problem(s, {"execution.slurm.sbatch_args[1]", "expected a string"});
+}
+
 TEST(StudyValidation, UnknownTopLevelKey) {
   json s = valid();
   s["stagez"] = 1;
