@@ -210,6 +210,10 @@ std::vector<std::string> sbatch_argv(const SbatchRequest& r) {
     a.push_back(r.array_limit > 0 ? fmt::format("--array=0-{}%{}", r.tasks - 1, r.array_limit)
                                   : fmt::format("--array=0-{}", r.tasks - 1));
   if (r.signal_lead_s > 0) a.push_back(fmt::format("--signal=B:USR1@{}", r.signal_lead_s));
+  // Slurm would requeue a job after a node failure and rerun it in the same attempt: jamlab
+  // wants to see NODE_FAIL and retry it as a new, counted attempt (--sbatch-arg=--requeue
+  // comes later and wins).
+  a.push_back("--no-requeue");
   if (!r.partition.empty()) a.push_back("--partition=" + r.partition);
   if (!r.time_limit.empty()) a.push_back("--time=" + r.time_limit);
   for (const auto& e : r.extra) a.push_back(e);

@@ -101,6 +101,7 @@ TEST(SlurmText, SbatchCommandLine) {
                                    "--cpus-per-task=4",
                                    "--array=0-4%2",
                                    "--signal=B:USR1@120",
+                                   "--no-requeue",
                                    "--partition=short",
                                    "--time=1:00:00",
                                    "--account=phys",
