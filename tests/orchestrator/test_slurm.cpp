@@ -362,6 +362,63 @@ TEST(Slurm, RefusedSubmissionStopsWithoutUsingUpAttempts) {
   EXPECT_EQ(q.int64(1), 2);
 }
 
+// slurmd killed under a running job: after SlurmdTimeout (30 s in start-local's slurm.conf)
+// the job ends NODE_FAIL, which is a failure named by the state and retried; the test starts
+// slurmd again (and puts its PID in place of the old one, for stop-local) so the retry runs.
+TEST(Slurm, NodeFailureIsRetried) {
+  REQUIRE_SLURM();
+  fs::path cluster = JAMLAB_SLURM_DIR;
+  TempDir dir;
+  auto worker = write_worker(dir);
+  auto study = write_study(dir, "nodefail", "0.67", "{}");
+  fs::path db = dir / "n.db";
+  pid_t pid = spawn({jamlab(), "run", study.string(), "--db", db.string(), "--executor", "slurm",
+                     "--worker", worker.string(), "--slurm-poll", "0.5"},
+                    dir / "log");
+  ASSERT_GT(pid, 0);
+  bool running = false;
+  auto deadline = Clock::now() + std::chrono::seconds(30);
+  while (!running && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    if (!fs::exists(db)) continue;
+    for (const auto& a : attempts(db))
+      running |= !a.external_id.empty() &&
+                 sh("squeue -h -t running -j " + a.external_id + " -o %T").find("RUNNING") !=
+                     std::string::npos;
+  }
+  ASSERT_TRUE(running) << slurp(dir / "log");
+  // Replace slurmd: SIGKILL the one start-local recorded, start another, record that one.
+  std::string pids = slurp(cluster / "pids"), kept;
+  pid_t old_slurmd = 0;
+  std::stringstream lines(pids);
+  for (std::string name, p; lines >> name >> p;) {
+    if (name == "slurmd")
+      old_slurmd = std::stoi(p);
+    else
+      kept += name + " " + p + "\n";
+  }
+  ASSERT_GT(old_slurmd, 0) << pids;
+  ::kill(old_slurmd, SIGKILL);
+  // Long enough for slurmctld to declare the node dead (SlurmdTimeout=30).
+  deadline = Clock::now() + std::chrono::seconds(90);
+  bool node_failed = false;
+  while (!node_failed && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    for (const auto& a : attempts(db)) node_failed |= a.reason == "NODE_FAIL";
+  }
+  pid_t slurmd = spawn({"/usr/sbin/slurmd", "-D", "-f", (cluster / "slurm.conf").string()},
+                       cluster / "slurmd-restarted.out");
+  ASSERT_GT(slurmd, 0);
+  std::ofstream(cluster / "pids") << kept << "slurmd " << slurmd << "\n";
+  EXPECT_TRUE(node_failed) << dump(attempts(db)) << slurp(dir / "log");
+  EXPECT_EQ(wait_exit(pid), 0) << slurp(dir / "log");
+  auto rows = attempts(db);
+  ASSERT_EQ(rows.size(), 2u) << dump(rows);
+  EXPECT_EQ(rows[0].state, "failed");
+  EXPECT_EQ(rows[0].reason, "NODE_FAIL");
+  EXPECT_EQ(rows[1].state, "succeeded") << dump(rows);
+}
+
 // The real worker: USR1 through the batch shell (as the walltime warning would send it, here
 // with scancel --batch --signal so that it comes mid-compression), a checkpoint, exit 5, and a
 // second attempt from checkpoint-yield.bin that ends bit for bit where the local, uninterrupted
