@@ -150,6 +150,16 @@ std::vector<AttemptRow> attempts(const fs::path& db_file) {
   return out;
 }
 
+// While jamlab runs: the database may exist before its migrations are all applied (no
+// attempts.array_index yet); that reads as "nothing yet".
+std::vector<AttemptRow> polled_attempts(const fs::path& db_file) {
+  try {
+    return attempts(db_file);
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
 std::string dump(const std::vector<AttemptRow>& rows) {
   std::string s;
   for (const auto& r : rows)
@@ -224,7 +234,7 @@ TEST(Slurm, TerminalStatesMapToAttemptStates) {
   while (!cancelled && Clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     if (!fs::exists(db)) continue;
-    for (const auto& a : attempts(db)) {
+    for (const auto& a : polled_attempts(db)) {
       if (a.phi == 0.67 && a.number == 1 && !a.external_id.empty() &&
           sh("squeue -h -t running -j " + a.external_id + " -o %T").find("RUNNING") !=
               std::string::npos) {
@@ -300,7 +310,7 @@ TEST(Slurm, KilledOrchestratorReattachesWithoutDuplicates) {
   while (Clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     if (!fs::exists(db)) continue;
-    auto rows = attempts(db);
+    auto rows = polled_attempts(db);
     int submitted = 0, ended = 0;
     for (const auto& r : rows) {
       submitted += !r.external_id.empty();
@@ -381,7 +391,7 @@ TEST(Slurm, NodeFailureIsRetried) {
   while (!running && Clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     if (!fs::exists(db)) continue;
-    for (const auto& a : attempts(db))
+    for (const auto& a : polled_attempts(db))
       running |= !a.external_id.empty() &&
                  sh("squeue -h -t running -j " + a.external_id + " -o %T").find("RUNNING") !=
                      std::string::npos;
@@ -404,7 +414,7 @@ TEST(Slurm, NodeFailureIsRetried) {
   bool node_failed = false;
   while (!node_failed && Clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    for (const auto& a : attempts(db)) node_failed |= a.reason == "NODE_FAIL";
+    for (const auto& a : polled_attempts(db)) node_failed |= a.reason == "NODE_FAIL";
   }
   pid_t slurmd = spawn({"/usr/sbin/slurmd", "-D", "-f", (cluster / "slurm.conf").string()},
                        cluster / "slurmd-restarted.out");
@@ -449,7 +459,7 @@ TEST(Slurm, RealWorkerYieldsAndResumesExactly) {
   while (!signalled && Clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     if (!fs::exists(db)) continue;
-    for (const auto& a : attempts(db)) {
+    for (const auto& a : polled_attempts(db)) {
       // thermo.csv exists once the worker runs its job, after it set up its USR1 handler.
       Db d(db);
       Statement w(d, "SELECT work_dir FROM attempts WHERE number=1");
