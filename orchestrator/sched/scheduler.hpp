@@ -54,6 +54,13 @@ class StorageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Attempts on record run under another executor (Slurm jobs, seen from --executor local):
+// resolving them here would requeue jobs that still run there.
+class ExecutorMismatch : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class Scheduler {
  public:
   Scheduler(Db& db, const Study& study, Executor& executor, SchedulerOptions options);
@@ -70,6 +77,7 @@ class Scheduler {
   void recover();
   void reconcile_all();
   bool launch_next();
+  void flush_launches();
   void handle(const Completion& c);
   void finish_attempt(std::int64_t attempt_id, std::int64_t job_id, const Completion& c,
                       const std::filesystem::path& work_dir);

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "exec/slurm_settings.hpp"
+
 namespace jamlab::orch {
 
 // Which results count as jammed in a bisection: the worker's classification by default, or
@@ -60,6 +62,7 @@ struct Execution {
   int max_attempts = 3;      // attempts that crash, time out or write a corrupt result
   double timeout_s = 86400;  // per attempt
   double hang_s = 600;       // no heartbeat progress for this long: hung (0: never)
+  SlurmSettings slurm;       // used by --executor slurm only
 };
 
 struct Study {

@@ -279,6 +279,41 @@ TEST(Scheduler, CrashedJobsAreRetriedUpToTheLimit) {
   EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM attempts WHERE reason='crashed'"), 2);
 }
 
+// A worker that yields (SIGUSR1: walltime) leaves checkpoint-yield.bin; the next attempt
+// starts from it instead of from scratch, and the yield does not count as a failure.
+TEST(Scheduler, YieldedAttemptResumesFromItsCheckpoint) {
+  Harness h(grid_study({0.6}, {0.01}));
+  FakeExecutor yielding([](const json& j, int attempt) {
+    if (attempt > 2) return test::fake_ok(j, attempt);
+    FakeOutcome o;
+    o.exit_code = 5;
+    o.result = json{{"status", "yielded"}, {"message", "SIGUSR1"}};
+    o.files["checkpoint-yield.bin"] = "state";
+    return o;
+  });
+  h.run(yielding);
+  ASSERT_EQ(yielding.launched.size(), 3u);
+  EXPECT_FALSE(yielding.launched[0]["protocol"].contains("start"));
+  for (int i : {1, 2}) {
+    const json& start = yielding.launched[i]["protocol"]["start"];
+    EXPECT_EQ(start["kind"], "checkpoint");
+    EXPECT_NE(
+        start["path"].get<std::string>().find(fmt::format("attempt-{}/checkpoint-yield.bin", i)),
+        std::string::npos)
+        << start.dump();
+  }
+  EXPECT_EQ(h.text("SELECT state FROM jobs"), "done");
+  EXPECT_EQ(h.scalar("SELECT failures FROM jobs"), 0);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM attempts WHERE state='yielded'"), 2);
+  EXPECT_NE(h.text("SELECT resume_from FROM attempts WHERE number=3")
+                .find("attempt-2/checkpoint-yield.bin"),
+            std::string::npos);
+  // The job itself is unchanged: the resume lives in the attempt's job file only.
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM jobs WHERE json_extract(spec, '$.protocol.start') "
+                     "IS NOT NULL"),
+            0);
+}
+
 TEST(Scheduler, RetryLimitThenFailedWithReason) {
   Harness h(grid_study({0.6}, {0.01}));
   FakeExecutor broken([](const json&, int) {
@@ -335,6 +370,28 @@ TEST(Scheduler, CorruptResultIsNeverIngested) {
   EXPECT_EQ(h.text("SELECT reason FROM attempts WHERE number=1"), "corrupt_result");
   EXPECT_EQ(h.scalar("SELECT attempt_id FROM results"),
             h.scalar("SELECT id FROM attempts WHERE number=2"));
+}
+
+// A Slurm job on record is not "lost" to a local run: that would run the job twice.
+TEST(Scheduler, AttemptsOfAnotherBatchExecutorAreNotRequeued) {
+  Harness h(grid_study({0.6}, {0.01}));
+  FakeExecutor first(test::fake_ok);
+  h.run(first);
+  // As a dead orchestrator would leave it: an attempt running on Slurm.
+  Statement(*h.db,
+            "INSERT INTO attempts(job_id, number, executor, external_id, work_dir, state,"
+            " started_at, heartbeat_at) SELECT id, 2, 'slurm', '12_0', '/nowhere', 'running',"
+            " '2026-01-01T00:00:00Z', '2026-01-01T00:00:00Z' FROM jobs")
+      .run();
+  FakeExecutor again(test::fake_ok);
+  try {
+    h.run(again);
+    ADD_FAILURE() << "expected ExecutorMismatch";
+  } catch (const ExecutorMismatch& e) {
+    EXPECT_NE(std::string(e.what()).find("--executor slurm"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM attempts WHERE state='running'"), 1);
+  EXPECT_TRUE(again.launched.empty());
 }
 
 TEST(Scheduler, TimedOutAttemptsAreKilledAndRetried) {
