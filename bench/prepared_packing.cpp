@@ -23,6 +23,9 @@ Scene glass_beads(long long n, double mu, double phi) {
              {"rate", (std::isinf(mu) ? 20.0 : 100.0) * std::cbrt(static_cast<double>(n) / 1e4)},
              {"log_every", 100000},
              {"checkpoint_end", true},
+             // The largest overlap of a fast compression grows with N (extreme values): at
+             // N = 1e6 it passed 0.1 R near the end. The bench needs a packing, not validity.
+             {"max_overlap_ratio", 0.3},
              {"relax", {{"window", 1000}, {"max_steps", 2000}}}}}}};
 }
 
