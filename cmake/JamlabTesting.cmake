@@ -10,6 +10,7 @@ function(jamlab_add_test name)
   include(GoogleTest)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)  # support/*.hpp
   # Where the binaries and the sources are, for tests that run executables or read studies
   # (gtest_discover_tests cannot pass a list of environment variables, so these are compiled in).
   target_compile_definitions(${name} PRIVATE JAMLAB_BIN_DIR="${CMAKE_BINARY_DIR}/bin"

@@ -15,42 +15,19 @@
 #include <thread>
 
 #include "db/db.hpp"
+#include "support/child_process.hpp"
 #include "test_support.hpp"
-
-extern char** environ;
 
 namespace jamlab::orch {
 namespace {
 
 using test::TempDir;
 namespace fs = std::filesystem;
+using ::jamlab::test::run;
+using ::jamlab::test::spawn;
+using ::jamlab::test::wait_exit;
 
 using test::bin_dir;
-
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  return rc == 0 ? pid : -1;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-int run(const std::vector<std::string>& args, const fs::path& log) {
-  pid_t pid = spawn(args, log);
-  return pid < 0 ? -1 : wait_exit(pid);
-}
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
@@ -242,8 +219,7 @@ std::vector<ProbeRow> probe_rows(Db& db) {
 
 TEST(EndToEnd, BranchingBisectionEqualsUnbranchedWithFewerSteps) {
   fs::path worker = bin_dir() / "jamlab-worker";
-  if (!fs::exists(worker))
-    GTEST_SKIP() << worker << " does not exist (build target jamlab-worker)";
+  if (!fs::exists(worker)) GTEST_SKIP() << worker << " does not exist (build target jamlab-worker)";
   TempDir dir;
   auto write = [&](const std::string& name, const std::string& branching) {
     std::string text = kBranchStudy;
@@ -252,9 +228,9 @@ TEST(EndToEnd, BranchingBisectionEqualsUnbranchedWithFewerSteps) {
     return (dir / name).string();
   };
   std::string on = write("on.json", ""), off = write("off.json", R"(, "branching": false)");
-  ASSERT_EQ(run({jamlab(), "run", on, "--db", (dir / "on.db").string(), "--jobs", "2"},
-                dir / "on.log"),
-            0)
+  ASSERT_EQ(
+      run({jamlab(), "run", on, "--db", (dir / "on.db").string(), "--jobs", "2"}, dir / "on.log"),
+      0)
       << slurp(dir / "on.log");
   ASSERT_EQ(run({jamlab(), "run", off, "--db", (dir / "off.db").string(), "--jobs", "2"},
                 dir / "off.log"),

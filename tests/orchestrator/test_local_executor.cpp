@@ -12,16 +12,18 @@
 
 #include "db/db.hpp"
 #include "exec/local_executor.hpp"
+#include "support/child_process.hpp"
 #include "test_support.hpp"
 #include "util/clock.hpp"
-
-extern char** environ;
 
 namespace jamlab::orch {
 namespace {
 
 using test::TempDir;
 namespace fs = std::filesystem;
+using ::jamlab::test::run;
+using ::jamlab::test::spawn;
+using ::jamlab::test::wait_exit;
 
 fs::path fake_worker() {
   return test::source_dir() / "tests/orchestrator/fake_worker.sh";
@@ -110,26 +112,6 @@ TEST(LocalExecutor, ReattachAdoptsALiveWorkerOnly) {
   EXPECT_EQ(second.reattach(rec), Reattach::gone);
   rec.host = "elsewhere";
   EXPECT_EQ(second.reattach(rec), Reattach::gone);
-}
-
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  return pid;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 std::string slurp(const fs::path& p) {

@@ -17,14 +17,16 @@
 
 #include "db/db.hpp"
 #include "exec/slurm_executor.hpp"
+#include "support/child_process.hpp"
 #include "test_support.hpp"
-
-extern char** environ;
 
 namespace jamlab::orch {
 namespace {
 
 namespace fs = std::filesystem;
+using ::jamlab::test::run;
+using ::jamlab::test::spawn;
+using ::jamlab::test::wait_exit;
 using test::bin_dir;
 using test::TempDir;
 using Clock = std::chrono::steady_clock;
@@ -47,31 +49,6 @@ std::string slurp(const fs::path& p) {
                    << ": run through ctest (fixture slurm_cluster) or tools/slurm/start-local"; \
     ::setenv("SLURM_CONF", (d / "slurm.conf").c_str(), 1);                                      \
   } while (0)
-
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  return rc == 0 ? pid : -1;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-int run(const std::vector<std::string>& args, const fs::path& log) {
-  pid_t pid = spawn(args, log);
-  return pid < 0 ? -1 : wait_exit(pid);
-}
 
 std::string sh(const std::string& cmd) {
   std::string out;

@@ -21,12 +21,14 @@
 #include <vector>
 
 #include "../orchestrator/test_support.hpp"
-
-extern char** environ;
+#include "support/child_process.hpp"
 
 namespace jamlab::orch::rel {
 
 namespace fs = std::filesystem;
+using ::jamlab::test::run;
+using ::jamlab::test::spawn;
+using ::jamlab::test::wait_exit;
 using test::TempDir;
 
 inline fs::path fault_worker() {
@@ -57,37 +59,11 @@ inline bool long_run() {
   return v && *v && std::string(v) != "0";
 }
 
-inline pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  return rc == 0 ? pid : -1;
-}
-
-// The exit code, or 128 + the signal.
-inline int wait_exit(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
 // Non-blocking: the exit code once the process has ended.
 inline std::optional<int> poll_exit(pid_t pid) {
   int status = 0;
   if (waitpid(pid, &status, WNOHANG) != pid) return std::nullopt;
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-inline int run(const std::vector<std::string>& args, const fs::path& log) {
-  pid_t pid = spawn(args, log);
-  return pid < 0 ? -1 : wait_exit(pid);
 }
 
 inline std::string slurp(const fs::path& p) {

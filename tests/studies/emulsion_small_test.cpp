@@ -16,30 +16,15 @@
 #include <vector>
 
 #include "db/db.hpp"
-
-extern char** environ;
+#include "support/child_process.hpp"
 
 namespace jamlab::orch {
 namespace {
 
 namespace fs = std::filesystem;
-
-int run(const std::vector<std::string>& args, const fs::path& log) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return -1;
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
+using ::jamlab::test::run;
+using ::jamlab::test::spawn;
+using ::jamlab::test::wait_exit;
 
 TEST(PaperStudies, EmulsionSmallJamsAtRandomClosePackingAndIsostatic) {
   const fs::path dir =
