@@ -83,13 +83,7 @@ class VelocityVerlet {
       const int t = omp_get_thread_num();
       const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
       ThreadPartial& mine = partials_[t];
-      for (std::size_t i = lo; i < hi; ++i) {
-        p.vel[i] += p.force[i] * (h * p.inv_mass[i]);
-        Vec3 x = p.pos[i] + p.vel[i] * dt_;
-        if (new_edge > 0) x *= s;  // affine remap into the shrunk box
-        p.pos[i] = box.wrap(x);
-        if constexpr (Law::kTangential) p.omega[i] += p.torque[i] * (h * p.inv_inertia[i]);
-      }
+      for (std::size_t i = lo; i < hi; ++i) kick_drift(p, i, h, new_edge > 0, s, box);
       if (budget2 >= 0) mine.displacement2 = sys.list.max_displacement2(p, box, lo, hi);
 #pragma omp barrier
 #pragma omp single
@@ -104,21 +98,13 @@ class VelocityVerlet {
           accumulate_contact_forces(p, box, sys.list, history, law_, dt_, buffers_.begin(t),
                                     buffers_.end(t), buffers_.force(t), buffers_.torque(t));
 #pragma omp barrier
-      double e = 0, er = 0, v2max = 0;
+      KickSums k;
       for (std::size_t i = lo; i < hi; ++i) {
         p.force[i] = buffers_.force_sum(i);
         if constexpr (Law::kTangential) p.torque[i] = buffers_.torque_sum(i);
-        damp(p, static_cast<std::ptrdiff_t>(i));
-        p.vel[i] += p.force[i] * (h * p.inv_mass[i]);
-        const double v2 = dot(p.vel[i], p.vel[i]);
-        e += p.mass[i] * v2;
-        v2max = std::max(v2max, v2);
-        if constexpr (Law::kTangential) {
-          p.omega[i] += p.torque[i] * (h * p.inv_inertia[i]);
-          er += dot(p.omega[i], p.omega[i]) / p.inv_inertia[i];
-        }
+        kick_second(p, i, h, k);
       }
-      mine.kinetic = e, mine.rotational = er, mine.max_speed2 = v2max;
+      mine.kinetic = k.kinetic2, mine.rotational = k.rotational2, mine.max_speed2 = k.max_speed2;
     }
     for (const ThreadPartial& q : partials_) {
       r.tally.virial_trace += q.tally.virial_trace;
@@ -136,54 +122,50 @@ class VelocityVerlet {
 
   StepReport step_serial(System& sys, double new_edge) {
     Particles& p = sys.particles;
-    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-    const int threads = buffers_.threads();
+    const std::size_t n = p.size();
     const double h = 0.5 * dt_;
     const double s = new_edge > 0 ? new_edge / sys.box.edge : 1.0;
     if (new_edge > 0) sys.box.edge = new_edge;
     const PeriodicBox box = sys.box;
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      p.vel[i] += p.force[i] * (h * p.inv_mass[i]);
-      Vec3 x = p.pos[i] + p.vel[i] * dt_;
-      if (new_edge > 0) x *= s;  // affine remap into the shrunk box
-      p.pos[i] = box.wrap(x);
-      if constexpr (Law::kTangential) p.omega[i] += p.torque[i] * (h * p.inv_inertia[i]);
-    }
+    for (std::size_t i = 0; i < n; ++i) kick_drift(p, i, h, new_edge > 0, s, box);
     StepReport r;
     r.rebuilt = refresh_list(sys);
     r.tally = compute_contact_forces(
         p, sys.box, sys.list, Law::kTangential ? &sys.history : nullptr, law_, dt_, &buffers_);
-    // Second half kick; kinetic energies are summed per thread block and then in block order
-    // so that a given thread count always gives the same bits.
-    const int blocks = threads;
-    std::vector<double> ke(blocks, 0.0), kr(blocks, 0.0), vmax2(blocks, 0.0);
-#pragma omp parallel num_threads(threads) if (threads > 1)
-    {
-      const int t = threads > 1 ? omp_get_thread_num() : 0;
-      const std::ptrdiff_t lo = n * t / blocks, hi = n * (t + 1) / blocks;
-      double e = 0, er = 0, v2max = 0;
-      for (std::ptrdiff_t i = lo; i < hi; ++i) {
-        damp(p, i);
-        p.vel[i] += p.force[i] * (h * p.inv_mass[i]);
-        const double v2 = dot(p.vel[i], p.vel[i]);
-        e += p.mass[i] * v2;
-        v2max = std::max(v2max, v2);
-        if constexpr (Law::kTangential) {
-          p.omega[i] += p.torque[i] * (h * p.inv_inertia[i]);
-          er += dot(p.omega[i], p.omega[i]) / p.inv_inertia[i];
-        }
-      }
-      ke[t] = e, kr[t] = er, vmax2[t] = v2max;
-    }
-    for (int t = 0; t < blocks; ++t) {
-      r.kinetic += 0.5 * ke[t];
-      r.rotational += 0.5 * kr[t];
-      r.max_speed2 = std::max(r.max_speed2, vmax2[t]);
-    }
+    KickSums k;
+    for (std::size_t i = 0; i < n; ++i) kick_second(p, i, h, k);
+    r.kinetic = 0.5 * k.kinetic2;
+    r.rotational = 0.5 * k.rotational2;
+    r.max_speed2 = k.max_speed2;
     ++sys.step;
     sys.time += dt_;
     return r;
+  }
+
+  // First half kick and drift of particle i, remapped affinely by s into a shrunk box.
+  void kick_drift(Particles& p, std::size_t i, double h, bool shrink, double s,
+                  const PeriodicBox& box) const {
+    p.vel[i] += p.force[i] * (h * p.inv_mass[i]);
+    Vec3 x = p.pos[i] + p.vel[i] * dt_;
+    if (shrink) x *= s;
+    p.pos[i] = box.wrap(x);
+    if constexpr (Law::kTangential) p.omega[i] += p.torque[i] * (h * p.inv_inertia[i]);
+  }
+
+  struct KickSums {
+    double kinetic2 = 0, rotational2 = 0, max_speed2 = 0;  // sum m v^2, sum I w^2, max v^2
+  };
+  // Damping and the second half kick of particle i, with its energies added to k.
+  void kick_second(Particles& p, std::size_t i, double h, KickSums& k) const {
+    damp(p, static_cast<std::ptrdiff_t>(i));
+    p.vel[i] += p.force[i] * (h * p.inv_mass[i]);
+    const double v2 = dot(p.vel[i], p.vel[i]);
+    k.kinetic2 += p.mass[i] * v2;
+    k.max_speed2 = std::max(k.max_speed2, v2);
+    if constexpr (Law::kTangential) {
+      p.omega[i] += p.torque[i] * (h * p.inv_inertia[i]);
+      k.rotational2 += dot(p.omega[i], p.omega[i]) / p.inv_inertia[i];
+    }
   }
 
   // Rebuilds the list (re-homing springs) when it is stale, or unconditionally when `due`.
