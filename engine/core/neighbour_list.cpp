@@ -130,12 +130,7 @@ double NeighbourList::max_displacement2(const Particles& p, const PeriodicBox& b
 
 bool NeighbourList::needs_rebuild(const Particles& p, const PeriodicBox& box) const {
   const double budget2 = displacement_budget2(p, box);
-  if (budget2 < 0) return true;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec3 d = box.minimum_image(p.pos[i] - reference_[i] * box.edge);
-    if (dot(d, d) > budget2) return true;
-  }
-  return false;
+  return budget2 < 0 || max_displacement2(p, box, 0, p.size()) > budget2;
 }
 
 }  // namespace jamlab

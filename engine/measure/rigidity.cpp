@@ -1,16 +1,15 @@
 #include "measure/rigidity.hpp"
 
-#include <vector>
-
 #include "measure/coordination.hpp"
 
 namespace jamlab::measure {
 
 RigidityCount count_rigidity(const Packing& packing) {
+  // The non-rattler network is the coordination measurement's; only the count is new here.
+  const CoordinationResult c = measure_coordination(packing, true);
   RigidityCount r;
-  const std::vector<bool> removed = find_rattlers(packing, rattler_threshold(packing));
-  for (bool gone : removed) r.particles += gone ? 0 : 1;
-  for (const Contact& c : packing.contacts) r.contacts += !removed[c.i] && !removed[c.j];
+  r.particles = c.particles_no_rattlers;
+  r.contacts = c.contacts_no_rattlers;
   r.needed = packing.frictional() ? 2 * r.particles - 1 : 3 * (r.particles - 1) + 1;
   return r;
 }
