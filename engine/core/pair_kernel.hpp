@@ -1,14 +1,26 @@
 #pragma once
 // The contact force loop, a template on the force law: one instantiation per law, no branch
-// or virtual call per pair. Order per contact follows LAMMPS GRANULAR: normal force, (no
-// contact damping: the paper damps globally), Coulomb limit on the tangential spring,
-// tangential force and torques.
+// or virtual call per pair.
+//
+// Pairs are handled in batches (contact_batch.hpp) in three passes, because one pair at a
+// time was latency-bound: each contact is a chain sqrt -> divide -> sqrt -> Coulomb test, and
+// the touching-or-not branch, which the predictor cannot learn, flushed the pipeline on
+// about one pair in three (perf: 88% of a step in that loop).
+//   1. gather: every list pair's separation; the touching ones are appended to the batch
+//      without a branch, and the springs of the others are cleared;
+//   2. arithmetic: the batch's contacts across SIMD lanes, every contact by the same vector
+//      code (the batch is padded to whole vectors), so its bits never depend on where in a
+//      batch it fell;
+//   3. scatter: forces, torques and springs back to the particles, in list order.
+// The arithmetic is that of reference_contact_forces() (pair_kernel_reference.hpp), the
+// oracle it is tested against; only the order of the sums differs.
 #include <omp.h>
 
 #include <algorithm>
-#include <cmath>
 #include <vector>
 
+#include "core/contact_batch.hpp"
+#include "core/force_tally.hpp"
 #include "core/neighbour_list.hpp"
 #include "core/particles.hpp"
 #include "core/periodic_box.hpp"
@@ -17,100 +29,52 @@
 
 namespace jamlab {
 
-// What one force evaluation measured on the way, at no extra pass. Only what the run needs
-// every step: the virial trace gives the pressure for the relaxation monitor; the full stress
-// tensor and the elastic energy are read-only computes of the state (snapshot.hpp).
-struct ForceTally {
-  double virial_trace = 0;  // sum over contacts of branch . F [N m]
-  long contacts = 0;
-  double max_overlap_ratio = 0;  // max over contacts of xi / min(R_i, R_j)
-  double max_overlap = 0;        // max xi [m]
-};
-
 // Contact forces of the pairs in rows [begin, end), added into `force` and `torque` (arrays
 // of N, torque unused without tangential forces); updates those rows' springs with the
 // relative motion over dt [s] (velocities are those at the half step, as in velocity Verlet).
+// Force sums run in list order, which is canonical (neighbour_list.hpp), so the result does
+// not depend on when the list was built.
 template <class Law>
 ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
                                      const NeighbourList& nl, TangentialHistory* history,
                                      const Law& law, double dt, std::size_t begin, std::size_t end,
                                      Vec3* force, Vec3* torque) {
-  ForceTally t;
+  ContactBatch<Law> batch;
+  ContactBatchTally tally;
   const std::uint32_t* row = nl.row_start.data();
   const std::uint32_t* nb = nl.neighbour.data();
-  double trace = 0, max_xi = 0;
-  double worst_xi = 0, worst_r = 1;  // max xi / r tracked without a division per contact
-  long contacts = 0;
+  Vec3* spring = Law::kTangential ? history->spring.data() : nullptr;
+  const Vec3* pos = p.pos.data();
+  const double* radius = p.radius.data();
+  int n = 0;
   for (std::size_t i = begin; i < end; ++i) {
-    const Vec3 xi_pos = p.pos[i];
-    const double ri = p.radius[i];
-    Vec3 fi{};
-    Vec3 ti{};
+    const Vec3 xi_pos = pos[i];
+    const double ri = radius[i];
     for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
       const std::uint32_t j = nb[k];
-      const Vec3 d = box.minimum_image(xi_pos - p.pos[j]);
-      const double rj = p.radius[j];
+      const Vec3 d = box.minimum_image(xi_pos - pos[j]);
+      const double rj = radius[j];
       const double touch = ri + rj;
       const double r2 = dot(d, d);
-      if (r2 >= touch * touch) {
-        if constexpr (Law::kTangential) history->spring[k] = Vec3{};
-        continue;
-      }
-      const double r = std::sqrt(r2);
-      const double xi = 0.5 * (touch - r);
-      const double inv = 1.0 / (r * touch);  // one division serves 1/r and 1/(R_i + R_j)
-      const Vec3 nrm = d * (touch * inv);    // from j to i
-      const double r_eff = 2 * ri * rj * (r * inv);
-      const double fn = law.normal(xi, r_eff);
-      Vec3 f = nrm * fn;
+      const bool touching = r2 < touch * touch;
+      batch.put(n, static_cast<std::uint32_t>(i), j, k, d, r2, ri, rj);
       if constexpr (Law::kTangential) {
-        const double ai = ri - xi, aj = rj - xi;  // centre-to-contact-plane distances
-        const Vec3 vrel = p.vel[i] - p.vel[j] - cross(p.omega[i] * ai + p.omega[j] * aj, nrm);
-        const Vec3 vt = vrel - nrm * dot(nrm, vrel);
-        Vec3 s = history->spring[k];
-        // Keep the spring in the current tangent plane without changing its length: a rigid
-        // rotation of the pair must not create or destroy tangential force.
-        const double sn = dot(nrm, s);
-        if (sn != 0) {
-          s -= nrm * sn;
-          const double p2 = dot(s, s);
-          // Length restored by sqrt(1 + e), e = sn^2 / p2, which is tiny (the contact turns by
-          // a small angle per step): the series to e^2 is exact to rounding for e < 1e-5.
-          if (p2 > 0) {
-            const double e = sn * sn / p2;
-            s *= e < 1e-5 ? 1 + e * (0.5 - 0.125 * e) : std::sqrt(1 + e);
-          }
-        }
-        // Mindlin increment dF_t = -k_t (R xi)^1/2 ds with ds = v_t dt / 2 (2s is the
-        // relative displacement), paper Eq. (2).
-        s -= vt * (law.kt * std::sqrt(r_eff * xi) * 0.5 * dt);
-        if constexpr (Law::kCoulombLimit) {
-          const double limit = law.mu * fn;
-          const double m2 = dot(s, s);
-          if (m2 > limit * limit) s *= limit / std::sqrt(m2);  // slide: reset to Coulomb
-        }
-        history->spring[k] = s;
-        f += s;
-        const Vec3 tq = cross(nrm, s);  // torque = -a n x F_t on both grains
-        ti -= tq * ai;
-        torque[j] -= tq * aj;
+        const double keep = touching ? 1.0 : 0.0;  // a lost contact forgets its spring
+        spring[k] *= keep;
       }
-      fi += f;
-      force[j] -= f;
-      trace += dot(d, f);
-      ++contacts;
-      max_xi = std::max(max_xi, xi);
-      const double r_small = std::min(ri, rj);
-      if (xi * worst_r > worst_xi * r_small) worst_xi = xi, worst_r = r_small;
+      n += touching;
+      if (n == batch.kCapacity) {
+        batch.evaluate(n, law, p, spring, dt, tally);
+        batch.scatter(n, force, torque, spring);
+        n = 0;
+      }
     }
-    force[i] += fi;
-    if constexpr (Law::kTangential) torque[i] += ti;
   }
-  t.virial_trace = trace;
-  t.contacts = contacts;
-  t.max_overlap = max_xi;
-  t.max_overlap_ratio = worst_xi / worst_r;
-  return t;
+  if (n > 0) {
+    batch.evaluate(n, law, p, spring, dt, tally);
+    batch.scatter(n, force, torque, spring);
+  }
+  return tally.finish();
 }
 
 // Contact forces and torques on every particle for the current positions (see

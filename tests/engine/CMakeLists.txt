@@ -7,6 +7,7 @@ jamlab_add_test(engine_unit_tests LABEL unit
     job_parse_test.cpp
     lattice_stress_test.cpp
     neighbour_list_test.cpp
+    pair_kernel_oracle_test.cpp
     tangential_force_test.cpp
   LIBS jamlab_core)
 

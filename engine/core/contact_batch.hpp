@@ -1,0 +1,154 @@
+#pragma once
+// A batch of touching pairs laid out as arrays, so that the force arithmetic of a contact
+// runs in one SIMD lane (pair_kernel.hpp). Units are those of the particles: [m], [m/s], [N].
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "core/force_tally.hpp"
+#include "core/particles.hpp"
+#include "core/vec3.hpp"
+
+namespace jamlab {
+
+// Sums over the contacts of every batch of one force evaluation.
+struct ContactBatchTally {
+  double trace = 0, max_xi = 0, max_ratio = 0;
+  long contacts = 0;
+
+  ForceTally finish() const {
+    ForceTally t;
+    t.virial_trace = trace;
+    t.contacts = contacts;
+    t.max_overlap = max_xi;
+    t.max_overlap_ratio = max_ratio;
+    return t;
+  }
+};
+
+template <class Law>
+class ContactBatch {
+ public:
+  // Lanes of the widest vector (8 doubles, AVX-512); every width below divides it, so the
+  // padded batch never leaves a remainder loop, whose scalar code could round differently.
+  static constexpr int kLanes = 8;
+  static constexpr int kCapacity = 256;  // contacts; 256 x ~17 arrays stay in L1/L2
+
+  // Stores pair (i, j), list entry k, separation d = x_i - x_j [m] with r2 = |d|^2 [m^2] in
+  // slot n, whether or not the pair touches: the caller advances n only if it does.
+  void put(int n, std::uint32_t i, std::uint32_t j, std::uint32_t k, const Vec3& d, double r2,
+           double ri, double rj) {
+    pi_[n] = i, pj_[n] = j, pk_[n] = k;
+    dx_[n] = d.x, dy_[n] = d.y, dz_[n] = d.z, r2_[n] = r2, ri_[n] = ri, rj_[n] = rj;
+  }
+
+  // Forces (and, with tangential forces, updated springs and torques) of contacts [0, n),
+  // 0 < n <= kCapacity; `spring` is the history aligned with the list, read here, written by
+  // scatter(). The arithmetic is reference_contact_forces()'s, contact for contact.
+  void evaluate(int n, const Law& law, const Particles& p, const Vec3* spring, double dt,
+                ContactBatchTally& tally) {
+    const int padded = pad(n);
+    double trace = 0, max_xi = 0, max_ratio = 0;
+    const Vec3* vel = p.vel.data();
+    const Vec3* omega = p.omega.data();
+#pragma omp simd reduction(+ : trace) reduction(max : max_xi, max_ratio)
+    for (int m = 0; m < padded; ++m) {
+      const double ri = ri_[m], rj = rj_[m];
+      const double touch = ri + rj;
+      const double r = std::sqrt(r2_[m]);
+      const double xi = 0.5 * (touch - r);   // half the overlap, paper Sec. II [m]
+      const double inv = 1.0 / (r * touch);  // one division serves 1/r and 1/(R_i + R_j)
+      const double scale = touch * inv;      // 1 / r
+      const double nx = dx_[m] * scale, ny = dy_[m] * scale, nz = dz_[m] * scale;  // j to i
+      const double r_eff = 2 * ri * rj * (r * inv);
+      const double fn = law.normal(xi, r_eff);
+      double fx = nx * fn, fy = ny * fn, fz = nz * fn;
+      if constexpr (Law::kTangential) {
+        const std::uint32_t i = pi_[m], j = pj_[m];
+        const double ai = ri - xi, aj = rj - xi;  // centre-to-contact-plane distances [m]
+        const double wx = omega[i].x * ai + omega[j].x * aj;
+        const double wy = omega[i].y * ai + omega[j].y * aj;
+        const double wz = omega[i].z * ai + omega[j].z * aj;
+        // v_rel = v_i - v_j - (w x n), then its tangential part.
+        const double vx = vel[i].x - vel[j].x - (wy * nz - wz * ny);
+        const double vy = vel[i].y - vel[j].y - (wz * nx - wx * nz);
+        const double vz = vel[i].z - vel[j].z - (wx * ny - wy * nx);
+        const double vn = nx * vx + ny * vy + nz * vz;
+        const double tx = vx - nx * vn, ty = vy - ny * vn, tz = vz - nz * vn;
+        const Vec3 s0 = spring[pk_[m]];
+        // Keep the spring in the current tangent plane without changing its length: a rigid
+        // rotation of the pair must not create or destroy tangential force. The length is
+        // restored by sqrt(1 + e), e = sn^2 / p2, whose series to e^2 is exact to rounding
+        // for e < 1e-5 (the contact turns by a small angle per step).
+        const double sn = nx * s0.x + ny * s0.y + nz * s0.z;
+        double sx = s0.x - nx * sn, sy = s0.y - ny * sn, sz = s0.z - nz * sn;
+        const double p2 = sx * sx + sy * sy + sz * sz;
+        const double e = p2 > 0 ? sn * sn / p2 : 0.0;
+        const double keep = e < 1e-5 ? 1 + e * (0.5 - 0.125 * e) : std::sqrt(1 + e);
+        // Mindlin increment dF_t = -k_t (R xi)^1/2 ds with ds = v_t dt / 2 (2s is the
+        // relative displacement), paper Eq. (2).
+        const double kdt = law.kt * std::sqrt(r_eff * xi) * 0.5 * dt;
+        sx = sx * keep - tx * kdt, sy = sy * keep - ty * kdt, sz = sz * keep - tz * kdt;
+        if constexpr (Law::kCoulombLimit) {  // slide: reset to the Coulomb limit, Eq. (4)
+          const double limit = law.mu * fn;
+          const double m2 = sx * sx + sy * sy + sz * sz;
+          const double slide = m2 > limit * limit ? limit / std::sqrt(m2) : 1.0;
+          sx *= slide, sy *= slide, sz *= slide;
+        }
+        sx_[m] = sx, sy_[m] = sy, sz_[m] = sz;
+        fx += sx, fy += sy, fz += sz;
+        // n x F_t: the torque on either grain is minus its lever arm times this.
+        qx_[m] = ny * sz - nz * sy, qy_[m] = nz * sx - nx * sz, qz_[m] = nx * sy - ny * sx;
+        ai_[m] = ai, aj_[m] = aj;
+      }
+      fx_[m] = fx, fy_[m] = fy, fz_[m] = fz;
+      const double live = m < n ? 1.0 : 0.0;  // padding lanes count for nothing
+      trace += live * (dx_[m] * fx + dy_[m] * fy + dz_[m] * fz);
+      max_xi = std::max(max_xi, live * xi);
+      max_ratio = std::max(max_ratio, live * xi / std::min(ri, rj));
+    }
+    tally.trace += trace;
+    tally.max_xi = std::max(tally.max_xi, max_xi);
+    tally.max_ratio = std::max(tally.max_ratio, max_ratio);
+    tally.contacts += n;
+  }
+
+  // Adds the reactions of contacts [0, n) to both grains, in list order, and stores springs.
+  void scatter(int n, Vec3* force, Vec3* torque, Vec3* spring) const {
+    for (int m = 0; m < n; ++m) {
+      const Vec3 f{fx_[m], fy_[m], fz_[m]};
+      force[pi_[m]] += f;
+      force[pj_[m]] -= f;
+      if constexpr (Law::kTangential) {
+        const Vec3 q{qx_[m], qy_[m], qz_[m]};
+        torque[pi_[m]] -= q * ai_[m];
+        torque[pj_[m]] -= q * aj_[m];
+        spring[pk_[m]] = Vec3{sx_[m], sy_[m], sz_[m]};
+      }
+    }
+  }
+
+ private:
+  // Fills the lanes after the last contact with copies of it, so that every lane computes
+  // something finite from valid indices; returns n rounded up to whole vectors.
+  int pad(int n) {
+    const int padded = (n + kLanes - 1) / kLanes * kLanes;
+    for (int m = n; m < padded; ++m) {
+      pi_[m] = pi_[n - 1], pj_[m] = pj_[n - 1], pk_[m] = pk_[n - 1];
+      dx_[m] = dx_[n - 1], dy_[m] = dy_[n - 1], dz_[m] = dz_[n - 1];
+      r2_[m] = r2_[n - 1], ri_[m] = ri_[n - 1], rj_[m] = rj_[n - 1];
+    }
+    return padded;
+  }
+
+  alignas(64) double dx_[kCapacity], dy_[kCapacity], dz_[kCapacity], r2_[kCapacity];
+  alignas(64) double ri_[kCapacity], rj_[kCapacity];
+  alignas(64) double fx_[kCapacity], fy_[kCapacity], fz_[kCapacity];
+  // Tangential forces only.
+  alignas(64) double sx_[kCapacity], sy_[kCapacity], sz_[kCapacity];
+  alignas(64) double qx_[kCapacity], qy_[kCapacity], qz_[kCapacity];
+  alignas(64) double ai_[kCapacity], aj_[kCapacity];
+  std::uint32_t pi_[kCapacity], pj_[kCapacity], pk_[kCapacity];
+};
+
+}  // namespace jamlab

@@ -1,0 +1,15 @@
+#pragma once
+
+namespace jamlab {
+
+// What one force evaluation measured on the way, at no extra pass. Only what the run needs
+// every step: the virial trace gives the pressure for the relaxation monitor; the full stress
+// tensor and the elastic energy are read-only computes of the state (snapshot.hpp).
+struct ForceTally {
+  double virial_trace = 0;  // sum over contacts of branch . F [N m]
+  long contacts = 0;
+  double max_overlap_ratio = 0;  // max over contacts of xi / min(R_i, R_j)
+  double max_overlap = 0;        // max xi [m]
+};
+
+}  // namespace jamlab
