@@ -7,6 +7,8 @@
 // the time step.
 #include <cmath>
 
+#include "core/fast_pow.hpp"
+
 namespace jamlab {
 
 // Hertz normal force, paper Eq. (1): F_n = (2/3) k_n R^1/2 xi^3/2, k_n = 4G / (1 - nu) [Pa].
@@ -55,9 +57,10 @@ struct EmulsionNonlinear {
   static constexpr double kL0 = 1e-6;  // [m]
   double sigma = 0;                    // interfacial tension [N/m]
 
-  // (R/l0)^0.28 (xi/l0)^1.28 = (xi/l0) (R xi / l0^2)^0.28: one pow per contact, not two.
+  // (R/l0)^0.28 (xi/l0)^1.28 = (xi/l0) (R xi / l0^2)^0.28: one power per contact, not two,
+  // and one that vectorises (fast_pow.hpp).
   double normal(double xi, double r_eff) const {
-    return 1.23 * sigma * xi * std::pow(r_eff * xi * (1 / (kL0 * kL0)), 0.28);
+    return 1.23 * sigma * xi * pow_positive(r_eff * xi * (1 / (kL0 * kL0)), 0.28);
   }
   double energy(double xi, double r_eff) const { return 2.0 * normal(xi, r_eff) * xi / 2.28; }
   double stiffness(double xi, double r_eff) const { return 0.5 * 1.28 * normal(xi, r_eff) / xi; }
