@@ -46,27 +46,30 @@ ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
   Vec3* spring = Law::kTangential ? history->spring.data() : nullptr;
   const Vec3* pos = p.pos.data();
   const double* radius = p.radius.data();
-  int n = 0;
+  // A copy the stores below cannot alias: its edge and 1/edge stay in registers.
+  const PeriodicBox cell = box;
+  int n = 0, apart = 0;
   for (std::size_t i = begin; i < end; ++i) {
     const Vec3 xi_pos = pos[i];
     const double ri = radius[i];
     for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
       const std::uint32_t j = nb[k];
-      const Vec3 d = box.minimum_image(xi_pos - pos[j]);
+      const Vec3 d = cell.minimum_image(xi_pos - pos[j]);
       const double rj = radius[j];
       const double touch = ri + rj;
       const double r2 = dot(d, d);
       const bool touching = r2 < touch * touch;
       batch.put(n, static_cast<std::uint32_t>(i), j, k, d, r2, ri, rj);
-      if constexpr (Law::kTangential) {
-        const double keep = touching ? 1.0 : 0.0;  // a lost contact forgets its spring
-        spring[k] *= keep;
-      }
       n += touching;
       if (n == batch.kCapacity) {
         batch.evaluate(n, law, p, spring, dt, tally);
         batch.scatter(n, force, torque, spring);
         n = 0;
+      }
+      if constexpr (Law::kTangential) {  // a lost contact forgets its spring
+        batch.put_apart(apart, k);
+        apart += !touching;
+        if (apart == batch.kCapacity) batch.forget_apart(apart, spring), apart = 0;
       }
     }
   }
@@ -74,6 +77,7 @@ ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
     batch.evaluate(n, law, p, spring, dt, tally);
     batch.scatter(n, force, torque, spring);
   }
+  if constexpr (Law::kTangential) batch.forget_apart(apart, spring);
   return tally.finish();
 }
 
