@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "core/force_tally.hpp"
 #include "core/particles.hpp"
+#include "core/thread_buffers.hpp"
 #include "core/vec3.hpp"
 
 namespace jamlab {
@@ -123,16 +125,28 @@ class ContactBatch {
   }
 
   // Adds the reactions of contacts [0, n) to both grains, in list order, and stores springs.
-  [[gnu::noinline]] void scatter(int n, Vec3* force, Vec3* torque, Vec3* spring) const {
+  // Particles from `own_end` on belong to another thread: their reactions go to `spill`.
+  [[gnu::noinline]] void scatter(int n, Vec3* force, Vec3* torque, Vec3* spring,
+                                 std::uint32_t own_end, std::vector<Spill>* spill) const {
     for (int m = 0; m < n; ++m) {
       const Vec3 f{fx_[m], fy_[m], fz_[m]};
+      const std::uint32_t j = pj_[m];
       force[pi_[m]] += f;
-      force[pj_[m]] -= f;
       if constexpr (Law::kTangential) {
         const Vec3 q{qx_[m], qy_[m], qz_[m]};
         torque[pi_[m]] -= q * ai_[m];
-        torque[pj_[m]] -= q * aj_[m];
         spring[pk_[m]] = Vec3{sx_[m], sy_[m], sz_[m]};
+        if (j < own_end) {
+          force[j] -= f;
+          torque[j] -= q * aj_[m];
+        } else {
+          spill->push_back({j, -f, -(q * aj_[m])});
+        }
+      } else {
+        if (j < own_end)
+          force[j] -= f;
+        else
+          spill->push_back({j, -f, Vec3{}});
       }
     }
   }

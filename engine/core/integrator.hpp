@@ -81,29 +81,35 @@ class VelocityVerlet {
 #pragma omp parallel num_threads(threads)
     {
       const int t = omp_get_thread_num();
-      const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
+      // The particles this thread owned in the last force loop, so that each keeps its data
+      // in its own core's cache (any partition would do for the drift).
+      const bool owned = buffers_.split_for(sys.list, n);
+      const std::size_t lo = owned ? buffers_.begin(t) : n * t / threads;
+      const std::size_t hi = owned ? buffers_.end(t) : n * (t + 1) / threads;
       ThreadPartial& mine = partials_[t];
       for (std::size_t i = lo; i < hi; ++i) kick_drift(p, i, h, new_edge > 0, s, box);
       if (budget2 >= 0) mine.displacement2 = sys.list.max_displacement2(p, box, lo, hi);
 #pragma omp barrier
-#pragma omp single
-      {
-        bool due = budget2 < 0;
-        for (const ThreadPartial& q : partials_) due = due || q.displacement2 > budget2;
-        if (due) r.rebuilt = refresh_list(sys, true);
-        if (!buffers_.split_for(sys.list, n)) buffers_.split(sys.list, n, Law::kTangential);
-      }  // implicit barrier: the list and the split are ready
-      buffers_.zero(t);
-      mine.tally =
-          accumulate_contact_forces(p, box, sys.list, history, law_, dt_, buffers_.begin(t),
-                                    buffers_.end(t), buffers_.force(t), buffers_.torque(t));
+      // Every thread reaches the same verdict from the shared partials, so the serial block
+      // and its barrier are paid only in the steps that rebuild the list (a few per hundred).
+      bool due = budget2 < 0;
+      for (const ThreadPartial& q : partials_) due = due || q.displacement2 > budget2;
+      if (due || !buffers_.split_for(sys.list, n)) {
 #pragma omp barrier
-      KickSums k;
-      for (std::size_t i = lo; i < hi; ++i) {
-        p.force[i] = buffers_.force_sum(i);
-        if constexpr (Law::kTangential) p.torque[i] = buffers_.torque_sum(i);
-        kick_second(p, i, h, k);
+#pragma omp single
+        {
+          if (due) r.rebuilt = refresh_list(sys, true);
+          if (!buffers_.split_for(sys.list, n)) buffers_.split(sys.list, n);
+        }  // implicit barrier: the list and the split are ready
       }
+      buffers_.zero(p, t, Law::kTangential);
+      mine.tally = accumulate_contact_forces(
+          p, box, sys.list, history, law_, dt_, buffers_.begin(t), buffers_.end(t), p.force.data(),
+          Law::kTangential ? p.torque.data() : nullptr, buffers_.spill(t));
+#pragma omp barrier
+      buffers_.add_spills(p, t, Law::kTangential);
+      KickSums k;
+      for (std::size_t i = buffers_.begin(t); i < buffers_.end(t); ++i) kick_second(p, i, h, k);
       mine.kinetic = k.kinetic2, mine.rotational = k.rotational2, mine.max_speed2 = k.max_speed2;
     }
     for (const ThreadPartial& q : partials_) {

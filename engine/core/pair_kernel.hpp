@@ -38,7 +38,8 @@ template <class Law>
 ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
                                      const NeighbourList& nl, TangentialHistory* history,
                                      const Law& law, double dt, std::size_t begin, std::size_t end,
-                                     Vec3* force, Vec3* torque) {
+                                     Vec3* force, Vec3* torque,
+                                     std::vector<Spill>* spill = nullptr) {
   ContactBatch<Law> batch;
   ContactBatchTally tally;
   const std::uint32_t* row = nl.row_start.data();
@@ -49,6 +50,9 @@ ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
   // A copy the stores below cannot alias: its edge and 1/edge stay in registers.
   const PeriodicBox cell = box;
   int n = 0, apart = 0;
+  // Without a spill list every particle is this caller's.
+  const std::uint32_t own_end = spill ? static_cast<std::uint32_t>(end) : 0xffffffffu;
+  if (spill) spill->clear();
   for (std::size_t i = begin; i < end; ++i) {
     const Vec3 xi_pos = pos[i];
     const double ri = radius[i];
@@ -63,7 +67,7 @@ ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
       n += touching;
       if (n == batch.kCapacity) {
         batch.evaluate(n, law, p, spring, dt, tally);
-        batch.scatter(n, force, torque, spring);
+        batch.scatter(n, force, torque, spring, own_end, spill);
         n = 0;
       }
       if constexpr (Law::kTangential) {  // a lost contact forgets its spring
@@ -75,16 +79,14 @@ ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
   }
   if (n > 0) {
     batch.evaluate(n, law, p, spring, dt, tally);
-    batch.scatter(n, force, torque, spring);
+    batch.scatter(n, force, torque, spring, own_end, spill);
   }
   if constexpr (Law::kTangential) batch.forget_apart(apart, spring);
   return tally.finish();
 }
 
 // Contact forces and torques on every particle for the current positions (see
-// accumulate_contact_forces). With several threads each takes a contiguous block of rows
-// holding about the same number of pairs and scatters into a buffer of its own; buffers are
-// summed in thread order, so a given thread count always gives the same bits.
+// accumulate_contact_forces), split between threads as thread_buffers.hpp explains.
 template <class Law>
 ForceTally compute_contact_forces(Particles& p, const PeriodicBox& box, const NeighbourList& nl,
                                   TangentialHistory* history, const Law& law, double dt,
@@ -97,15 +99,17 @@ ForceTally compute_contact_forces(Particles& p, const PeriodicBox& box, const Ne
     return accumulate_contact_forces(p, box, nl, history, law, dt, 0, n, p.force.data(),
                                      Law::kTangential ? p.torque.data() : nullptr);
   }
-  buffers->prepare(nl, n, Law::kTangential);
+  if (!buffers->split_for(nl, n)) buffers->split(nl, n);
   std::vector<ForceTally> partial(threads);
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
-    partial[t] = accumulate_contact_forces(p, box, nl, history, law, dt, buffers->begin(t),
-                                           buffers->end(t), buffers->force(t), buffers->torque(t));
+    buffers->zero(p, t, Law::kTangential);
+    partial[t] = accumulate_contact_forces(
+        p, box, nl, history, law, dt, buffers->begin(t), buffers->end(t), p.force.data(),
+        Law::kTangential ? p.torque.data() : nullptr, buffers->spill(t));
 #pragma omp barrier
-    buffers->reduce_into(p, Law::kTangential);
+    buffers->add_spills(p, t, Law::kTangential);
   }
   ForceTally total;
   for (const ForceTally& pt : partial) {

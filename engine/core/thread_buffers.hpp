@@ -1,7 +1,13 @@
 #pragma once
-// Per-thread force and torque buffers for the parallel pair loop (no atomics): thread t owns
-// rows [begin(t), end(t)) of the half neighbour list and scatters its pairs' reactions into
-// its own arrays, which reduce_into() then sums in thread order.
+// How the threads share the pair loop without atomics. Thread t owns rows [begin(t), end(t))
+// of the half neighbour list, split by pair count, and the same range of particles: it writes
+// their forces and torques in place. A pair (i, j) of its rows with j past end(t) belongs to
+// another thread's particle; its reaction goes to the thread's spill list instead, which the
+// owner of j adds after a barrier, threads in order. A given thread count therefore always
+// gives the same bits. Spills are the pairs across range boundaries, a small fraction; full
+// per-thread force arrays, zeroed and summed every step, cost more than the pairs themselves
+// once the kernel was vectorised, and moved every cache line between the cores.
+#include <cstdint>
 #include <vector>
 
 #include "core/neighbour_list.hpp"
@@ -9,43 +15,37 @@
 
 namespace jamlab {
 
+// The reaction on particle j [N] (and torque [N m]) of a pair computed by another thread.
+struct Spill {
+  std::uint32_t j = 0;
+  Vec3 force, torque;
+};
+
 class ThreadBuffers {
  public:
-  explicit ThreadBuffers(int threads) : threads_(threads < 1 ? 1 : threads) {}
+  explicit ThreadBuffers(int threads) : threads_(threads < 1 ? 1 : threads), spill_(threads_) {}
 
   int threads() const { return threads_; }
-  // Splits the rows by pair count and zeroes the buffers; called once per force evaluation.
-  void prepare(const NeighbourList& nl, std::size_t n, bool with_torque);
-  // The two halves of prepare() for a caller already inside a parallel region: split() once
-  // per neighbour-list build (serially), zero(t) by thread t before it accumulates.
-  void split(const NeighbourList& nl, std::size_t n, bool with_torque);
-  void zero(int t);
+  // Splits the rows by pair count; once per neighbour-list build (serially).
+  void split(const NeighbourList& nl, std::size_t n);
   // Whether split() has run for this list build and particle count.
   bool split_for(const NeighbourList& nl, std::size_t n) const {
     return split_builds_ == nl.builds() && split_n_ == n && !bounds_.empty();
   }
-  // Sum over the buffers of particle i's force (and torque), in thread order.
-  Vec3 force_sum(std::size_t i) const {
-    Vec3 f = force_[0][i];
-    for (int t = 1; t < threads_; ++t) f += force_[t][i];
-    return f;
-  }
-  Vec3 torque_sum(std::size_t i) const {
-    Vec3 q = torque_[0][i];
-    for (int t = 1; t < threads_; ++t) q += torque_[t][i];
-    return q;
-  }
   std::size_t begin(int t) const { return bounds_[t]; }
   std::size_t end(int t) const { return bounds_[t + 1]; }
-  Vec3* force(int t) { return force_[t].data(); }
-  Vec3* torque(int t) { return torque_.empty() ? nullptr : torque_[t].data(); }
-  // Inside the parallel region: each thread sums a slice of the particles over all buffers.
-  void reduce_into(Particles& p, bool with_torque);
+  std::vector<Spill>* spill(int t) { return &spill_[t]; }
+
+  // By thread t, inside the parallel region: zero its particles' forces (and torques)...
+  void zero(Particles& p, int t, bool with_torque) const;
+  // ...and, after the pair loop and a barrier, add the spills of threads before it that land
+  // on its particles, in thread order.
+  void add_spills(Particles& p, int t, bool with_torque) const;
 
  private:
   int threads_;
   std::vector<std::size_t> bounds_;
-  std::vector<std::vector<Vec3>> force_, torque_;
+  std::vector<std::vector<Spill>> spill_;
   long split_builds_ = -1;
   std::size_t split_n_ = 0;
 };
