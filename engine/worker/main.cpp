@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -40,6 +41,9 @@ nlohmann::json raw_job(const std::string& path) {
 
 int run_command(const std::string& job_path, const std::string& out_dir, int threads) {
   using namespace jamlab;
+  // The worker's own time from here to its result, measurements and files included, so that
+  // the orchestrator's overhead can be told apart from the workers' (README, Speed).
+  const auto process_start = std::chrono::steady_clock::now();
   std::filesystem::create_directories(out_dir);
   JobSpec job;
   measure::MeasureSettings settings;
@@ -75,7 +79,10 @@ int run_command(const std::string& job_path, const std::string& out_dir, int thr
     measure::write_extxyz(out_dir + "/final.extxyz", out.packing, out.extras);
     measure::write_contacts_csv(out_dir + "/contacts.csv", out.packing);
   }
-  write_result(out_dir, result_json(job, out, measurements));
+  nlohmann::json result = result_json(job, out, measurements);
+  result["process_wall_time"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - process_start).count();
+  write_result(out_dir, result);
   if (out.status == "unstable") {
     spdlog::error("unstable: {}", out.message);
     return kExitUnstable;

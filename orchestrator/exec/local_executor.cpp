@@ -2,7 +2,10 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <poll.h>
 #include <signal.h>
+#include <spawn.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -51,6 +54,65 @@ std::optional<std::int64_t> find_process(const std::string& needle) {
   return std::nullopt;
 }
 
+namespace {
+
+// Starts the worker in a process group of its own with stdin from /dev/null and stdout and
+// stderr appended to the given files. posix_spawn (vfork semantics) rather than fork: a fork
+// marks every page of the orchestrator copy-on-write, and the page faults that follow cost
+// about 8 ms a job on a virtual machine, more than all the scheduling and database work.
+// Should it fail, fork does the same and leaves the reason in the stderr file, exit 127.
+pid_t spawn_worker(std::vector<std::string>& args, const std::string& out, const std::string& err) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &fa, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc == 0) return pid;
+  pid = ::fork();
+  if (pid < 0) throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (o >= 0) ::dup2(o, 1);
+    if (e >= 0) ::dup2(e, 2);
+    int devnull = ::open("/dev/null", O_RDONLY);
+    if (devnull >= 0) ::dup2(devnull, 0);
+    ::execv(argv[0], argv.data());
+    std::string msg = fmt::format("cannot execute {}: {}\n", args[0], std::strerror(errno));
+    (void)!::write(2, msg.data(), msg.size());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// A file descriptor that polls readable when process `pid` ends (Linux 5.3), or -1.
+int open_pidfd(std::int64_t pid) {
+#ifdef SYS_pidfd_open
+  return static_cast<int>(::syscall(SYS_pidfd_open, static_cast<pid_t>(pid), 0));
+#else
+  return -1;
+#endif
+}
+
+}  // namespace
+
+void LocalExecutor::forget(std::map<std::int64_t, Proc>::iterator it) {
+  if (it->second.pidfd >= 0) ::close(it->second.pidfd);
+  procs_.erase(it);
+}
+
 std::string LocalExecutor::hang_check(Proc& p, double now) {
   if (p.hang_s <= 0 || now < p.next_look) return "";
   p.next_look = now + std::min(1.0, p.hang_s / 4);
@@ -67,6 +129,11 @@ std::string LocalExecutor::hang_check(Proc& p, double now) {
 
 LocalExecutor::LocalExecutor(std::filesystem::path worker) : worker_(std::move(worker)) {}
 
+LocalExecutor::~LocalExecutor() {
+  for (auto& [id, p] : procs_)
+    if (p.pidfd >= 0) ::close(p.pidfd);
+}
+
 LaunchInfo LocalExecutor::launch(const LaunchRequest& r) {
   std::filesystem::create_directories(r.work_dir);
   std::string out = (r.work_dir / "worker.out").string();
@@ -79,27 +146,11 @@ LaunchInfo LocalExecutor::launch(const LaunchRequest& r) {
     args.push_back("--threads");
     args.push_back(std::to_string(r.threads));
   }
-  pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
-  if (pid == 0) {
-    ::setpgid(0, 0);
-    int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    if (o >= 0) ::dup2(o, 1);
-    if (e >= 0) ::dup2(e, 2);
-    int devnull = ::open("/dev/null", O_RDONLY);
-    if (devnull >= 0) ::dup2(devnull, 0);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    std::string msg = fmt::format("cannot execute {}: {}\n", args[0], std::strerror(errno));
-    (void)!::write(2, msg.data(), msg.size());
-    ::_exit(127);
-  }
+  pid_t pid = spawn_worker(args, out, err);
   ::setpgid(pid, pid);  // also from the parent: no race with the child's own call
   double now = now_seconds();
-  procs_[r.attempt_id] = Proc{pid, now, r.timeout_s, false, r.work_dir, r.hang_s, "", now, now};
+  procs_[r.attempt_id] =
+      Proc{pid, now, r.timeout_s, false, r.work_dir, r.hang_s, "", now, now, open_pidfd(pid)};
   return LaunchInfo{host_name(), pid, ""};
 }
 
@@ -144,7 +195,8 @@ std::vector<Completion> LocalExecutor::poll_once() {
     }
     if (finished) {
       done.push_back(c);
-      it = procs_.erase(it);
+      auto gone = it++;
+      forget(gone);
     } else {
       ++it;
     }
@@ -156,8 +208,20 @@ std::vector<Completion> LocalExecutor::wait(std::chrono::milliseconds timeout) {
   auto until = std::chrono::steady_clock::now() + timeout;
   while (true) {
     auto done = poll_once();
-    if (!done.empty() || procs_.empty() || std::chrono::steady_clock::now() >= until) return done;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const auto now = std::chrono::steady_clock::now();
+    if (!done.empty() || procs_.empty() || now >= until) return done;
+    // Sleep until a worker ends (its pidfd turns readable) or 20 ms pass, whichever is first:
+    // the timeout keeps the hang and time-limit checks going; the pidfds make a finished
+    // worker's successor start at once rather than up to 20 ms later, on every job.
+    const int ms = static_cast<int>(std::clamp<long long>(
+        std::chrono::duration_cast<std::chrono::milliseconds>(until - now).count(), 1, 20));
+    std::vector<pollfd> fds;
+    for (const auto& [id, p] : procs_)
+      if (p.pidfd >= 0) fds.push_back({p.pidfd, POLLIN, 0});
+    if (fds.size() == procs_.size())
+      (void)::poll(fds.data(), fds.size(), ms);
+    else
+      std::this_thread::sleep_for(std::chrono::milliseconds(ms));
   }
 }
 
@@ -171,9 +235,9 @@ Reattach LocalExecutor::reattach(const AttemptRecord& a) {
       a.pid ? a.pid : find_process((a.work_dir / "job.json").string());
   if (!pid || !process_alive(*pid, a.work_dir.string())) return Reattach::gone;
   double now = now_seconds();
-  procs_[a.attempt_id] =
-      Proc{*pid, a.started_at, a.timeout_s, true, a.work_dir, a.hang_s, read_heartbeat(a.work_dir),
-           now,  now};
+  procs_[a.attempt_id] = Proc{
+      *pid, a.started_at, a.timeout_s,     true, a.work_dir, a.hang_s, read_heartbeat(a.work_dir),
+      now,  now,          open_pidfd(*pid)};
   return Reattach::adopted;
 }
 
@@ -186,14 +250,14 @@ void LocalExecutor::cancel(std::int64_t attempt_id) {
     bool gone = p.adopted ? !process_alive(p.pid, p.work_dir.string())
                           : ::waitpid(static_cast<pid_t>(p.pid), nullptr, WNOHANG) != 0;
     if (gone) {
-      procs_.erase(it);
+      forget(it);
       return;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   ::kill(-static_cast<pid_t>(p.pid), SIGKILL);
   if (!p.adopted) ::waitpid(static_cast<pid_t>(p.pid), nullptr, 0);
-  procs_.erase(it);
+  forget(it);
 }
 
 }  // namespace jamlab::orch

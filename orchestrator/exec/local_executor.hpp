@@ -13,7 +13,9 @@ namespace jamlab::orch {
 class LocalExecutor : public Executor {
  public:
   explicit LocalExecutor(std::filesystem::path worker);
-  ~LocalExecutor() override = default;
+  ~LocalExecutor() override;
+  LocalExecutor(const LocalExecutor&) = delete;
+  LocalExecutor& operator=(const LocalExecutor&) = delete;
   std::string name() const override { return "local"; }
   LaunchInfo launch(const LaunchRequest& request) override;
   std::vector<Completion> wait(std::chrono::milliseconds timeout) override;
@@ -32,7 +34,9 @@ class LocalExecutor : public Executor {
     std::string beat;       // the heartbeat file's content when last read
     double progressed = 0;  // when it last changed (or the process started or was adopted)
     double next_look = 0;   // the heartbeat file is read about once a second
+    int pidfd = -1;         // readable once the process ends; -1 where the kernel has none
   };
+  void forget(std::map<std::int64_t, Proc>::iterator it);
   // The reason to kill a worker whose heartbeat stopped changing, or "" while it progresses.
   std::string hang_check(Proc& p, double now);
   std::vector<Completion> poll_once();
