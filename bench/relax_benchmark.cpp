@@ -101,6 +101,8 @@ void register_all() {
   // Scale: cost per particle-step from 1e3 to 1e6 grains.
   for (long long n : {1000LL, 100000LL, 1000000LL})  // 1e4 is the first scene above
     add(glass_beads(n, 0.3, 0.64), &make_hertz_mindlin<true>, 1);
+  // Threads where a step is long enough to hide the fork, join and barriers.
+  add(glass_beads(100000, 0.3, 0.64), &make_hertz_mindlin<true>, 2);
 }
 
 }  // namespace
