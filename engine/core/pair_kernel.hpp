@@ -4,10 +4,10 @@
 //
 // Pairs are handled in batches (contact_batch.hpp) in three passes, because one pair at a
 // time was latency-bound: each contact is a chain sqrt -> divide -> sqrt -> Coulomb test, and
-// the touching-or-not branch, which the predictor cannot learn, flushed the pipeline on
-// about one pair in three (perf: 88% of a step in that loop).
+// the touching-or-not branch cannot be predicted (in a dense packing a quarter of the list's
+// pairs do not touch, in no pattern); perf put 88% of a step in that loop.
 //   1. gather: every list pair's separation; the touching ones are appended to the batch
-//      without a branch, and the springs of the others are cleared;
+//      without a branch, and the others are listed so that their springs are cleared;
 //   2. arithmetic: the batch's contacts across SIMD lanes, every contact by the same vector
 //      code (the batch is padded to whole vectors), so its bits never depend on where in a
 //      batch it fell;
