@@ -12,9 +12,8 @@ namespace jamlab {
 // x^a for normal x > 0 and |a log x| < 700; relative error below 1e-15 (tested against
 // std::pow). Other x give an unspecified finite or NaN value, which callers mask.
 inline double pow_positive(double x, double a) {
-  constexpr double kLn2Hi = 6.93147180369123816490e-01;  // ln 2 in 32 bits (k ln2_hi is exact)
-  constexpr double kLn2Lo = 1.90821492927058770002e-10;  // the rest of ln 2
   constexpr double kLn2 = 0.693147180559945309417;
+  constexpr double kInvLn2 = 1.44269504088896340736;
   constexpr double kSqrt2 = 1.41421356237309504880;
   // x = 2^e m with m in [1/sqrt 2, sqrt 2).
   const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
@@ -38,13 +37,17 @@ inline double pow_positive(double x, double a) {
   series = series * s2 + 1.0 / 5;
   series = series * s2 + 1.0 / 3;
   series = series * s2 + 1.0;
-  const double log_m = 2 * s * series;
+  const double a_log_m = a * (2 * s * series);
+  // x^a = 2^(a e) m^a. a e is split exactly as hi + lo: a_hi keeps 41 bits of a, so that
+  // a_hi e (|e| < 2^11) is exact; the rest is tiny. Rounding a e instead costs up to
+  // |a e| 1e-16 in the exponent, 2e-14 at x = 1e-300, unless fused multiply-adds happen
+  // to recover it: this form is exact with or without them.
+  const double a_hi = std::bit_cast<double>(std::bit_cast<std::uint64_t>(a) & ~0xfffULL);
   const double de = static_cast<double>(e);
-  // y = a log x, and exp y = 2^k exp r with |r| <= ln2 / 2.
-  const double y_hi = a * (de * kLn2Hi), y_lo = a * (de * kLn2Lo + log_m);
-  const double y = y_hi + y_lo;
-  const double kd = std::nearbyint(y * (1 / kLn2));
-  const double r = (y_hi - kd * kLn2Hi) + (y_lo - kd * kLn2Lo);
+  const double hi = a_hi * de, lo = (a - a_hi) * de;
+  // x^a = 2^k exp r, k the nearest integer to a log2 x, r = (a e - k) ln 2 + a log m.
+  const double kd = std::nearbyint(hi + (lo + a_log_m * kInvLn2));
+  const double r = ((hi - kd) + lo) * kLn2 + a_log_m;  // hi - kd is exact (|hi - kd| < 1)
   // exp r by Taylor to r^14 (remainder below 1e-18 for |r| < 0.35).
   double p = 1.0 / 87178291200.0;  // 1/14!
   p = p * r + 1.0 / 6227020800.0;
