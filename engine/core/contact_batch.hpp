@@ -13,21 +13,6 @@
 
 namespace jamlab {
 
-// Sums over the contacts of every batch of one force evaluation.
-struct ContactBatchTally {
-  double trace = 0, max_xi = 0, max_ratio = 0;
-  long contacts = 0;
-
-  ForceTally finish() const {
-    ForceTally t;
-    t.virial_trace = trace;
-    t.contacts = contacts;
-    t.max_overlap = max_xi;
-    t.max_overlap_ratio = max_ratio;
-    return t;
-  }
-};
-
 template <class Law>
 class ContactBatch {
  public:
@@ -57,7 +42,7 @@ class ContactBatch {
   // 0 < n <= kCapacity; `spring` is the history aligned with the list, read here, written by
   // scatter(). The arithmetic is reference_contact_forces()'s, contact for contact.
   [[gnu::noinline]] void evaluate(int n, const Law& law, const Particles& p, const Vec3* spring,
-                                  double dt, ContactBatchTally& tally) {
+                                  double dt, ForceTally& tally) {
     const int padded = pad(n);
     double trace = 0, max_xi = 0, max_ratio = 0;
     const Vec3* vel = p.vel.data();
@@ -118,10 +103,10 @@ class ContactBatch {
       max_xi = std::max(max_xi, live * xi);
       max_ratio = std::max(max_ratio, live * xi / std::min(ri, rj));
     }
-    tally.trace += trace;
-    tally.max_xi = std::max(tally.max_xi, max_xi);
-    tally.max_ratio = std::max(tally.max_ratio, max_ratio);
-    tally.contacts += n;
+    tally.add({.virial_trace = trace,
+               .contacts = n,
+               .max_overlap_ratio = max_ratio,
+               .max_overlap = max_xi});
   }
 
   // Adds the reactions of contacts [0, n) to both grains, in list order, and stores springs.

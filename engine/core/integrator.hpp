@@ -113,10 +113,7 @@ class VelocityVerlet {
       mine.kinetic = k.kinetic2, mine.rotational = k.rotational2, mine.max_speed2 = k.max_speed2;
     }
     for (const ThreadPartial& q : partials_) {
-      r.tally.virial_trace += q.tally.virial_trace;
-      r.tally.contacts += q.tally.contacts;
-      r.tally.max_overlap = std::max(r.tally.max_overlap, q.tally.max_overlap);
-      r.tally.max_overlap_ratio = std::max(r.tally.max_overlap_ratio, q.tally.max_overlap_ratio);
+      r.tally.add(q.tally);
       r.kinetic += 0.5 * q.kinetic;
       r.rotational += 0.5 * q.rotational;
       r.max_speed2 = std::max(r.max_speed2, q.max_speed2);

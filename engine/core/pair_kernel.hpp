@@ -41,7 +41,7 @@ ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
                                      Vec3* force, Vec3* torque,
                                      std::vector<Spill>* spill = nullptr) {
   ContactBatch<Law> batch;
-  ContactBatchTally tally;
+  ForceTally tally;
   const std::uint32_t* row = nl.row_start.data();
   const std::uint32_t* nb = nl.neighbour.data();
   Vec3* spring = Law::kTangential ? history->spring.data() : nullptr;
@@ -82,7 +82,7 @@ ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
     batch.scatter(n, force, torque, spring, own_end, spill);
   }
   if constexpr (Law::kTangential) batch.forget_apart(apart, spring);
-  return tally.finish();
+  return tally;
 }
 
 // Contact forces and torques on every particle for the current positions (see
@@ -112,12 +112,7 @@ ForceTally compute_contact_forces(Particles& p, const PeriodicBox& box, const Ne
     buffers->add_spills(p, t, Law::kTangential);
   }
   ForceTally total;
-  for (const ForceTally& pt : partial) {
-    total.virial_trace += pt.virial_trace;
-    total.contacts += pt.contacts;
-    total.max_overlap = std::max(total.max_overlap, pt.max_overlap);
-    total.max_overlap_ratio = std::max(total.max_overlap_ratio, pt.max_overlap_ratio);
-  }
+  for (const ForceTally& pt : partial) total.add(pt);
   return total;
 }
 
