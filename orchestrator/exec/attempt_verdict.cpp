@@ -14,6 +14,14 @@ Verdict judge_attempt(const Completion& c, const std::variant<ResultFile, Result
     v.message = std::move(message);
     return v;
   };
+  auto succeed = [&](const std::string& message) {
+    v.attempt_state = "succeeded";
+    v.reason = "ok";
+    v.ingest = true;
+    v.job_done = true;
+    v.message = message;
+    return v;
+  };
   if (c.timed_out) return fail("timed_out", false, c.message);
   if (c.hung) return fail("hung", false, c.message);
   const ResultFile* r = std::get_if<ResultFile>(&result);
@@ -38,14 +46,8 @@ Verdict judge_attempt(const Completion& c, const std::variant<ResultFile, Result
   // the worker contract: its exit codes say more (exit 3, unstable, is not worth a retry).
   if (!c.batch_state.empty() && c.batch_state != "COMPLETED" && c.batch_state != "FAILED") {
     if (c.batch_state == "unknown" && r &&
-        (r->status == "converged" || r->status == "not_converged")) {
-      v.attempt_state = "succeeded";
-      v.reason = "ok";
-      v.ingest = true;
-      v.job_done = true;
-      v.message = msg;
-      return v;
-    }
+        (r->status == "converged" || r->status == "not_converged"))
+      return succeed(msg);
     return fail(c.batch_state, false, c.message);
   }
   if (c.batch_state == "FAILED" && r == nullptr && code != 2 && code != 3 && code != 4)
@@ -55,12 +57,7 @@ Verdict judge_attempt(const Completion& c, const std::variant<ResultFile, Result
       if (c.exit_code && code != 0)
         return fail("internal_error", false,
                     fmt::format("exit code {} with a {} result", code, r->status));
-      v.attempt_state = "succeeded";
-      v.reason = "ok";
-      v.ingest = true;
-      v.job_done = true;
-      v.message = msg;
-      return v;
+      return succeed(msg);
     }
     if (r->status == "unstable") {
       // The same job would blow up the same way; a retry needs a different job (smaller dt).
