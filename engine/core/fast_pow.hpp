@@ -25,18 +25,10 @@ inline double pow_positive(double x, double a) {
   // log m = 2 atanh(s), s = (m - 1)/(m + 1), |s| < 0.172: the odd series to s^23 leaves
   // under 1e-18.
   const double s = (m - 1) / (m + 1), s2 = s * s;
+  constexpr double kOdd[] = {1.0 / 21, 1.0 / 19, 1.0 / 17, 1.0 / 15, 1.0 / 13, 1.0 / 11,
+                             1.0 / 9,  1.0 / 7,  1.0 / 5,  1.0 / 3,  1.0};
   double series = 1.0 / 23;
-  series = series * s2 + 1.0 / 21;
-  series = series * s2 + 1.0 / 19;
-  series = series * s2 + 1.0 / 17;
-  series = series * s2 + 1.0 / 15;
-  series = series * s2 + 1.0 / 13;
-  series = series * s2 + 1.0 / 11;
-  series = series * s2 + 1.0 / 9;
-  series = series * s2 + 1.0 / 7;
-  series = series * s2 + 1.0 / 5;
-  series = series * s2 + 1.0 / 3;
-  series = series * s2 + 1.0;
+  for (double c : kOdd) series = series * s2 + c;
   const double a_log_m = a * (2 * s * series);
   // x^a = 2^(a e) m^a. a e is split exactly as hi + lo: a_hi keeps 41 bits of a, so that
   // a_hi e (|e| < 2^11) is exact; the rest is tiny. Rounding a e instead costs up to
@@ -49,21 +41,22 @@ inline double pow_positive(double x, double a) {
   const double kd = std::nearbyint(hi + (lo + a_log_m * kInvLn2));
   const double r = ((hi - kd) + lo) * kLn2 + a_log_m;  // hi - kd is exact (|hi - kd| < 1)
   // exp r by Taylor to r^14 (remainder below 1e-18 for |r| < 0.35).
-  double p = 1.0 / 87178291200.0;  // 1/14!
-  p = p * r + 1.0 / 6227020800.0;
-  p = p * r + 1.0 / 479001600.0;
-  p = p * r + 1.0 / 39916800.0;
-  p = p * r + 1.0 / 3628800.0;
-  p = p * r + 1.0 / 362880.0;
-  p = p * r + 1.0 / 40320.0;
-  p = p * r + 1.0 / 5040.0;
-  p = p * r + 1.0 / 720.0;
-  p = p * r + 1.0 / 120.0;
-  p = p * r + 1.0 / 24.0;
-  p = p * r + 1.0 / 6.0;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  p = p * r + 1.0;
+  constexpr double kInverseFactorial[] = {1.0 / 6227020800.0,
+                                          1.0 / 479001600.0,
+                                          1.0 / 39916800.0,
+                                          1.0 / 3628800.0,
+                                          1.0 / 362880.0,
+                                          1.0 / 40320.0,
+                                          1.0 / 5040.0,
+                                          1.0 / 720.0,
+                                          1.0 / 120.0,
+                                          1.0 / 24.0,
+                                          1.0 / 6.0,
+                                          0.5,
+                                          1.0,
+                                          1.0};  // 1/13! down to 1/0!
+  double p = 1.0 / 87178291200.0;                // 1/14!
+  for (double c : kInverseFactorial) p = p * r + c;
   const int k = static_cast<int>(kd);
   const double two_k = std::bit_cast<double>(static_cast<std::uint64_t>(k + 1023) << 52);
   return p * two_k;
