@@ -81,11 +81,7 @@ class VelocityVerlet {
 #pragma omp parallel num_threads(threads)
     {
       const int t = omp_get_thread_num();
-      // The particles this thread owned in the last force loop, so that each keeps its data
-      // in its own core's cache (any partition would do for the drift).
-      const bool owned = buffers_.split_for(sys.list, n);
-      const std::size_t lo = owned ? buffers_.begin(t) : n * t / threads;
-      const std::size_t hi = owned ? buffers_.end(t) : n * (t + 1) / threads;
+      const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
       ThreadPartial& mine = partials_[t];
       for (std::size_t i = lo; i < hi; ++i) kick_drift(p, i, h, new_edge > 0, s, box);
       if (budget2 >= 0) mine.displacement2 = sys.list.max_displacement2(p, box, lo, hi);

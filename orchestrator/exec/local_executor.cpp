@@ -58,9 +58,10 @@ namespace {
 
 // Starts the worker in a process group of its own with stdin from /dev/null and stdout and
 // stderr appended to the given files. posix_spawn (vfork semantics) rather than fork: a fork
-// marks every page of the orchestrator copy-on-write, and the page faults that follow cost
-// about 8 ms a job on a virtual machine, more than all the scheduling and database work.
-// Should it fail, fork does the same and leaves the reason in the stderr file, exit 127.
+// marks every page of the orchestrator copy-on-write, and the page faults that followed cost
+// about 4 ms a job on this virtual machine. Should posix_spawn fail (the worker binary gone
+// mid-study, say), fork does the same as before: the reason in the stderr file, exit 127,
+// and the attempt fails as crashed rather than stopping the run as a storage error.
 pid_t spawn_worker(std::vector<std::string>& args, const std::string& out, const std::string& err) {
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -147,7 +148,7 @@ LaunchInfo LocalExecutor::launch(const LaunchRequest& r) {
     args.push_back(std::to_string(r.threads));
   }
   pid_t pid = spawn_worker(args, out, err);
-  ::setpgid(pid, pid);  // also from the parent: no race with the child's own call
+  ::setpgid(pid, pid);  // for the fork path: no race with the child's own call
   double now = now_seconds();
   procs_[r.attempt_id] =
       Proc{pid, now, r.timeout_s, false, r.work_dir, r.hang_s, "", now, now, open_pidfd(pid)};
