@@ -50,6 +50,9 @@ TEST(WorkerCli, SuccessfulRunWritesEveryFileAndAnalyzeReproducesIt) {
   EXPECT_EQ(r["job"]["scene"]["n"], 200);
   EXPECT_GT(r["pressure"].get<double>(), 0);
   EXPECT_EQ(r["pressure"], r["measurements"]["stress"]["pressure"]);
+  // The process time holds the run and what follows it (measurements, files).
+  EXPECT_GT(r["wall_time"].get<double>(), 0);
+  EXPECT_GE(r["process_wall_time"].get<double>(), r["wall_time"].get<double>());
   ASSERT_EQ(run("analyze " + dir / "out", dir / "analysis.json"), 0);
   std::ifstream in(dir / "analysis.json");
   const nlohmann::json again = nlohmann::json::parse(in);
