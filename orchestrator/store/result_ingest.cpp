@@ -23,34 +23,43 @@ bool is_distribution(const nlohmann::json& v) {
 }
 
 // Walks result.measurements: {edges, values, counts} objects are distributions, numbers are
-// scalars, other objects are namespaces ("force.normal").
-void store_measurements(Db& db, std::int64_t job_id, const nlohmann::json& m,
-                        const std::string& prefix) {
-  for (auto it = m.begin(); it != m.end(); ++it) {
-    std::string name = prefix.empty() ? it.key() : prefix + "." + it.key();
-    const auto& v = it.value();
-    if (is_distribution(v)) {
-      Statement(db,
-                "INSERT OR REPLACE INTO distributions(job_id, kind, edges, \"values\", counts)"
-                " VALUES (?, ?, ?, ?, ?)")
-          .bind(1, job_id)
-          .bind(2, name)
-          .bind(3, v["edges"].dump())
-          .bind(4, v["values"].dump())
-          .bind(5, v.contains("counts") ? std::optional<std::string>(v["counts"].dump())
-                                        : std::nullopt)
-          .run();
-    } else if (v.is_number()) {
-      Statement(db, "INSERT OR REPLACE INTO measurements(job_id, name, value) VALUES (?, ?, ?)")
-          .bind(1, job_id)
-          .bind(2, name)
-          .bind(3, v.get<double>())
-          .run();
-    } else if (v.is_object()) {
-      store_measurements(db, job_id, v, name);
+// scalars, other objects are namespaces ("force.normal"). The two inserts are prepared once
+// per result: preparing one per row cost about 0.5 ms a job, on the path between one job and
+// the next.
+class MeasurementWriter {
+ public:
+  explicit MeasurementWriter(Db& db)
+      : distribution_(
+            db,
+            "INSERT OR REPLACE INTO distributions(job_id, kind, edges, \"values\", counts)"
+            " VALUES (?, ?, ?, ?, ?)"),
+        scalar_(db, "INSERT OR REPLACE INTO measurements(job_id, name, value) VALUES (?, ?, ?)") {}
+
+  void write(std::int64_t job_id, const nlohmann::json& m, const std::string& prefix) {
+    for (auto it = m.begin(); it != m.end(); ++it) {
+      std::string name = prefix.empty() ? it.key() : prefix + "." + it.key();
+      const auto& v = it.value();
+      if (is_distribution(v)) {
+        distribution_.reset();
+        distribution_.bind(1, job_id)
+            .bind(2, name)
+            .bind(3, v["edges"].dump())
+            .bind(4, v["values"].dump())
+            .bind(5, v.contains("counts") ? std::optional<std::string>(v["counts"].dump())
+                                          : std::nullopt)
+            .run();
+      } else if (v.is_number()) {
+        scalar_.reset();
+        scalar_.bind(1, job_id).bind(2, name).bind(3, v.get<double>()).run();
+      } else if (v.is_object()) {
+        write(job_id, v, name);
+      }
     }
   }
-}
+
+ private:
+  Statement distribution_, scalar_;
+};
 
 }  // namespace
 
@@ -93,7 +102,7 @@ void Store::ingest_result(std::int64_t job_id, std::int64_t attempt_id, const nl
       .bind(26, now_iso())
       .run();
   if (r.contains("measurements") && r["measurements"].is_object())
-    store_measurements(db_, job_id, r["measurements"], "");
+    MeasurementWriter(db_).write(job_id, r["measurements"], "");
   event("result.ingested",
         {{"status", r["status"]},
          {"classification", r.value("classification", nlohmann::json())},
