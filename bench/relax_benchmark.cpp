@@ -3,7 +3,6 @@
 // in $JAMLAB_BENCH_CACHE (default build/bench-cache).
 #include <benchmark/benchmark.h>
 #include <spdlog/spdlog.h>
-
 #include <unistd.h>
 
 #include <cstdio>
@@ -109,7 +108,8 @@ void register_all() {
 }  // namespace jamlab::bench
 
 int main(int argc, char** argv) {
-  setenv("OMP_WAIT_POLICY", "passive", 0);  // as jamlab-worker does
+  // No OMP_WAIT_POLICY here: libgomp reads it when it loads, before main, so only the
+  // environment sets it (README, Speed).
   spdlog::set_level(spdlog::level::warn);
   jamlab::bench::register_all();
   benchmark::Initialize(&argc, argv);

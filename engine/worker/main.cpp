@@ -99,10 +99,6 @@ int run_command(const std::string& job_path, const std::string& out_dir, int thr
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Sleeping rather than spinning at OpenMP barriers: with spinning, two threads collapsed to
-  // 0.3 M particle-steps/s whenever another process shared the cores (jamlab-bench); passive
-  // waiting kept them at 7.8 M. Set before the OpenMP runtime starts; the user's value wins.
-  setenv("OMP_WAIT_POLICY", "passive", 0);
   CLI::App app{"jamlab-worker: one compress-and-relax run of soft spheres"};
   app.set_version_flag("--version",
                        std::string(jamlab::kVersion) + " (" + jamlab::kGitCommit + ")");
