@@ -16,6 +16,7 @@ add_library(jamlab_orch STATIC
   logic/bisection.cpp
   logic/power_law_fit.cpp
   exec/local_executor.cpp
+  exec/spare_worker.cpp
   exec/dry_run_executor.cpp
   exec/fake_executor.cpp
   exec/attempt_verdict.cpp

@@ -1,4 +1,4 @@
-add_library(jamlab_worker_lib STATIC result_file.cpp)
+add_library(jamlab_worker_lib STATIC result_file.cpp spare.cpp)
 target_include_directories(jamlab_worker_lib PUBLIC ${PROJECT_SOURCE_DIR}/engine)
 target_link_libraries(jamlab_worker_lib PUBLIC jamlab_core)
 

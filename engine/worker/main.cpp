@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -10,6 +11,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <string_view>
+#include <variant>
+#include <vector>
 
 #include "core/errors.hpp"
 #include "core/job.hpp"
@@ -21,6 +25,7 @@
 #include "measure/packing_io.hpp"
 #include "worker/exit_codes.hpp"
 #include "worker/result_file.hpp"
+#include "worker/spare.hpp"
 
 namespace {
 
@@ -99,6 +104,13 @@ int run_command(const std::string& job_path, const std::string& out_dir, int thr
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A spare (worker/spare.hpp) is started before its job and is handed its command line.
+  std::vector<std::string> spare_args;
+  if (argc == 2 && std::string_view(argv[1]) == "--spare") {
+    auto job = jamlab::await_spare_job();
+    if (const int* code = std::get_if<int>(&job)) return *code;
+    spare_args = std::move(std::get<std::vector<std::string>>(job));
+  }
   CLI::App app{"jamlab-worker: one compress-and-relax run of soft spheres"};
   app.set_version_flag("--version",
                        std::string(jamlab::kVersion) + " (" + jamlab::kGitCommit + ")");
@@ -122,7 +134,12 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   analyze->add_option("--settings", settings_path, "measurement settings (JSON object)");
   try {
-    app.parse(argc, argv);
+    if (spare_args.empty()) {
+      app.parse(argc, argv);
+    } else {
+      std::reverse(spare_args.begin(), spare_args.end());  // CLI11 takes them last first
+      app.parse(spare_args);
+    }
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : jamlab::kExitBadInput;

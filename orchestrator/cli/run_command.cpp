@@ -86,7 +86,7 @@ int run_command(const RunArgs& a, const std::atomic<bool>& interrupt) {
       for (const auto& p : problems) spdlog::error("{}: {}", a.study.string(), p);
       return kExitBadStudy;
     }
-    exec = std::make_unique<LocalExecutor>(worker);
+    exec = std::make_unique<LocalExecutor>(worker, /*spares=*/true);
   } else if (a.executor == "slurm") {
     SlurmSettings slurm = study.execution.slurm;
     const auto& o = a.slurm;

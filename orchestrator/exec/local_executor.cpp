@@ -33,7 +33,13 @@ bool process_alive(std::int64_t pid, const std::string& needle) {
   std::ifstream cmd(fmt::format("/proc/{}/cmdline", pid), std::ios::binary);
   std::stringstream ss;
   ss << cmd.rdbuf();
-  return ss.str().find(needle) != std::string::npos;
+  if (ss.str().find(needle) != std::string::npos) return true;
+  for (int fd : {1, 2}) {
+    std::error_code ec;
+    auto target = std::filesystem::read_symlink(fmt::format("/proc/{}/fd/{}", pid, fd), ec);
+    if (!ec && target.string().find(needle) != std::string::npos) return true;
+  }
+  return false;
 }
 
 std::string read_heartbeat(const std::filesystem::path& work_dir) {
@@ -128,7 +134,8 @@ std::string LocalExecutor::hang_check(Proc& p, double now) {
                      now - p.progressed, p.hang_s, beat.empty() ? "none" : beat);
 }
 
-LocalExecutor::LocalExecutor(std::filesystem::path worker) : worker_(std::move(worker)) {}
+LocalExecutor::LocalExecutor(std::filesystem::path worker, bool spares)
+    : worker_(std::move(worker)), spares_(spares) {}
 
 LocalExecutor::~LocalExecutor() {
   for (auto& [id, p] : procs_)
@@ -147,11 +154,20 @@ LaunchInfo LocalExecutor::launch(const LaunchRequest& r) {
     args.push_back("--threads");
     args.push_back(std::to_string(r.threads));
   }
-  pid_t pid = spawn_worker(args, out, err);
-  ::setpgid(pid, pid);  // for the fork path: no race with the child's own call
+  pid_t pid = -1;
+  if (spare_) {
+    pid = spare_->hand(std::vector<std::string>(args.begin() + 1, args.end()), out, err);
+    if (spare_->refused()) spares_ = false;
+    spare_.reset();
+  }
+  if (pid < 0) {
+    pid = spawn_worker(args, out, err);
+    ::setpgid(pid, pid);  // for the fork path: no race with the child's own call
+  }
   double now = now_seconds();
   procs_[r.attempt_id] =
       Proc{pid, now, r.timeout_s, false, r.work_dir, r.hang_s, "", now, now, open_pidfd(pid)};
+  if (spares_) spare_ = SpareWorker::start(worker_);  // loads while this job runs
   return LaunchInfo{host_name(), pid, ""};
 }
 
@@ -177,7 +193,7 @@ std::vector<Completion> LocalExecutor::poll_once() {
       c.message = hung;
       finished = true;
     } else if (p.adopted) {
-      finished = !process_alive(p.pid, p.work_dir.string());
+      finished = !process_alive(p.pid, (p.work_dir / "").string());
       if (finished) c.message = "re-attached process ended; exit status unknown";
     } else {
       int status = 0;
@@ -232,9 +248,10 @@ Reattach LocalExecutor::reattach(const AttemptRecord& a) {
   // same rather than run a second time beside itself.
   if (!a.host.empty() && a.host != host_name()) return Reattach::gone;
   if (a.host.empty() && a.pid) return Reattach::gone;
-  std::optional<std::int64_t> pid =
-      a.pid ? a.pid : find_process((a.work_dir / "job.json").string());
-  if (!pid || !process_alive(*pid, a.work_dir.string())) return Reattach::gone;
+  // The directory with a trailing separator: attempt-1 must not match attempt-12.
+  const std::string needle = (a.work_dir / "").string();
+  std::optional<std::int64_t> pid = a.pid ? a.pid : find_process(needle);
+  if (!pid || !process_alive(*pid, needle)) return Reattach::gone;
   double now = now_seconds();
   procs_[a.attempt_id] = Proc{
       *pid, a.started_at, a.timeout_s,     true, a.work_dir, a.hang_s, read_heartbeat(a.work_dir),
@@ -248,7 +265,7 @@ void LocalExecutor::cancel(std::int64_t attempt_id) {
   auto& p = it->second;
   ::kill(-static_cast<pid_t>(p.pid), SIGTERM);
   for (int i = 0; i < 100; ++i) {
-    bool gone = p.adopted ? !process_alive(p.pid, p.work_dir.string())
+    bool gone = p.adopted ? !process_alive(p.pid, (p.work_dir / "").string())
                           : ::waitpid(static_cast<pid_t>(p.pid), nullptr, WNOHANG) != 0;
     if (gone) {
       forget(it);

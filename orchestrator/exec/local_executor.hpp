@@ -4,15 +4,17 @@
 #include <string>
 
 #include "exec/executor.hpp"
+#include "exec/spare_worker.hpp"
 
 namespace jamlab::orch {
 
 // Runs `jamlab-worker run job.json --out DIR --threads T` as child processes on this host.
 // Each worker gets its own process group, so a Ctrl-C at the terminal reaches only the
-// orchestrator, which then decides what happens to the workers.
+// orchestrator, which then decides what happens to the workers. With `spares`, the next
+// worker is started while a job runs and waits for its job (spare_worker.hpp).
 class LocalExecutor : public Executor {
  public:
-  explicit LocalExecutor(std::filesystem::path worker);
+  explicit LocalExecutor(std::filesystem::path worker, bool spares = false);
   ~LocalExecutor() override;
   LocalExecutor(const LocalExecutor&) = delete;
   LocalExecutor& operator=(const LocalExecutor&) = delete;
@@ -22,6 +24,10 @@ class LocalExecutor : public Executor {
   Reattach reattach(const AttemptRecord& attempt) override;
   void cancel(std::int64_t attempt_id) override;
   int running() const override { return static_cast<int>(procs_.size()); }
+  // The spare waiting for the next job, if any.
+  std::optional<std::int64_t> spare_pid() const {
+    return spare_ ? std::optional<std::int64_t>(spare_->pid()) : std::nullopt;
+  }
 
  private:
   struct Proc {
@@ -42,17 +48,21 @@ class LocalExecutor : public Executor {
   std::vector<Completion> poll_once();
   std::filesystem::path worker_;
   std::map<std::int64_t, Proc> procs_;
+  bool spares_;
+  std::optional<SpareWorker> spare_;
 };
 
 // The worker's heartbeat file (docs/worker-contract.md, Progress); "" when there is none.
 std::string read_heartbeat(const std::filesystem::path& work_dir);
 
-// A live process whose command line mentions `needle`, if any (an attempt whose pid was never
-// recorded because the orchestrator died between launching it and recording the launch).
+// A live process whose command line or stdout or stderr file mentions `needle`, if any (an
+// attempt whose pid was never recorded because the orchestrator died between launching it and
+// recording the launch).
 std::optional<std::int64_t> find_process(const std::string& needle);
 
-// True while pid is a live (not zombie) process whose command line mentions `needle`:
-// a recorded pid may have been reused by an unrelated process since.
+// True while pid is a live (not zombie) process whose command line or stdout or stderr file
+// mentions `needle`: a recorded pid may have been reused by an unrelated process since. (A
+// spare's command line names no job; the files it took on with its job do.)
 bool process_alive(std::int64_t pid, const std::string& needle);
 
 }  // namespace jamlab::orch

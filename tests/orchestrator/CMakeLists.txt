@@ -6,9 +6,12 @@ jamlab_add_test(orch_scheduler_tests LABEL orchestrator
   SOURCES test_scheduler.cpp test_branching.cpp
   LIBS jamlab_orch TIMEOUT 120)
 jamlab_add_test(orch_local_executor_tests LABEL orchestrator
-  SOURCES test_local_executor.cpp
+  SOURCES test_local_executor.cpp test_spare_worker.cpp
   LIBS jamlab_orch TIMEOUT 120)
 add_dependencies(orch_local_executor_tests jamlab)
+if(TARGET jamlab-worker)
+  add_dependencies(orch_local_executor_tests jamlab-worker)
+endif()
 jamlab_add_test(orch_end_to_end_tests LABEL orchestrator
   SOURCES test_end_to_end.cpp
   LIBS jamlab_orch TIMEOUT 900)
