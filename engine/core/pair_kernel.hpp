@@ -34,12 +34,10 @@ namespace jamlab {
 // relative motion over dt [s] (velocities are those at the half step, as in velocity Verlet).
 // Force sums run in list order, which is canonical (neighbour_list.hpp), so the result does
 // not depend on when the list was built.
-template <class Law>
-ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
-                                     const NeighbourList& nl, TangentialHistory* history,
-                                     const Law& law, double dt, std::size_t begin, std::size_t end,
-                                     Vec3* force, Vec3* torque,
-                                     std::vector<Spill>* spill = nullptr) {
+template <class Law, bool kPrefetch>
+ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const NeighbourList& nl,
+                           TangentialHistory* history, const Law& law, double dt, std::size_t begin,
+                           std::size_t end, Vec3* force, Vec3* torque, std::vector<Spill>* spill) {
   ContactBatch<Law> batch;
   ForceTally tally;
   const std::uint32_t* row = nl.row_start.data();
@@ -53,10 +51,22 @@ ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
   // Without a spill list every particle is this caller's.
   const std::uint32_t own_end = spill ? static_cast<std::uint32_t>(end) : 0xffffffffu;
   if (spill) spill->clear();
+  constexpr std::uint32_t kAhead = 6;
+  const std::uint32_t last_pair = row[end] > 0 ? row[end] - 1 : 0;
   for (std::size_t i = begin; i < end; ++i) {
     const Vec3 xi_pos = pos[i];
     const double ri = radius[i];
     for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
+      if constexpr (kPrefetch) {
+        const std::uint32_t ahead = nb[std::min(k + kAhead, last_pair)];
+        __builtin_prefetch(&pos[ahead]);
+        if constexpr (Law::kTangential) {  // for the relative velocity at the contact
+          __builtin_prefetch(&p.vel[ahead]);
+          __builtin_prefetch(&p.omega[ahead]);
+          if (ahead < own_end) __builtin_prefetch(&torque[ahead], 1);
+        }
+        if (ahead < own_end) __builtin_prefetch(&force[ahead], 1);
+      }
       const std::uint32_t j = nb[k];
       const Vec3 d = cell.minimum_image(xi_pos - pos[j]);
       const double rj = radius[j];
@@ -83,6 +93,26 @@ ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
   }
   if constexpr (Law::kTangential) batch.forget_apart(apart, spring);
   return tally;
+}
+
+// Particles from which the gather fetches each pair's partner ahead (pair k + 6 while pair k
+// is gathered: its position, velocities, and its force and torque lines for the scatter's
+// writes). The hardware cannot guess these indirect loads once the arrays are out of cache
+// (1e6, interleaved: 6.2-7.4 M to 7.5-9.4 M particle-steps/s), while in cache the extra loads
+// cost up to a quarter (1e3: 15.7 M to 11.9 M). README, Speed.
+constexpr std::size_t kPrefetchFrom = 50000;
+
+// accumulate_rows, with the prefetch from kPrefetchFrom particles on.
+template <class Law>
+ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
+                                     const NeighbourList& nl, TangentialHistory* history,
+                                     const Law& law, double dt, std::size_t begin, std::size_t end,
+                                     Vec3* force, Vec3* torque,
+                                     std::vector<Spill>* spill = nullptr) {
+  return p.size() >= kPrefetchFrom ? accumulate_rows<Law, true>(p, box, nl, history, law, dt, begin,
+                                                                end, force, torque, spill)
+                                   : accumulate_rows<Law, false>(p, box, nl, history, law, dt,
+                                                                 begin, end, force, torque, spill);
 }
 
 // Contact forces and torques on every particle for the current positions (see

@@ -167,6 +167,36 @@ TEST(PairKernelOracle, RowSplitAddsUpToTheWhole) {
   EXPECT_EQ(split.history.records(split.list).size(), whole.history.records(whole.list).size());
 }
 
+// The prefetching gather (used from kPrefetchFrom particles on, past this test's size) only
+// adds loads ahead: forces, torques and springs are bit for bit those of the plain one, over
+// the whole list and over a row range that ends before the list does.
+TEST(PairKernelOracle, PrefetchChangesNoBit) {
+  const SceneSpec s = test::glass(0.3);
+  const auto law = make_hertz_mindlin<true>(s);
+  System plain = dense_packing(s, true, 0.3);
+  System ahead = plain;
+  for (std::size_t end : {kN, kN / 2}) {
+    std::vector<Vec3> fa(kN), fb(kN), qa(kN), qb(kN);
+    const ForceTally ta = accumulate_rows<decltype(law), false>(
+        plain.particles, plain.box, plain.list, &plain.history, law, 1e-9, 0, end, fa.data(),
+        qa.data(), nullptr);
+    const ForceTally tb =
+        accumulate_rows<decltype(law), true>(ahead.particles, ahead.box, ahead.list, &ahead.history,
+                                             law, 1e-9, 0, end, fb.data(), qb.data(), nullptr);
+    EXPECT_EQ(ta.contacts, tb.contacts);
+    EXPECT_EQ(ta.virial_trace, tb.virial_trace);
+    for (std::size_t i = 0; i < kN; ++i) {
+      ASSERT_EQ(fa[i].x, fb[i].x) << i;
+      ASSERT_EQ(fa[i].y, fb[i].y) << i;
+      ASSERT_EQ(fa[i].z, fb[i].z) << i;
+      ASSERT_EQ(qa[i].x, qb[i].x) << i;
+    }
+    ASSERT_EQ(plain.history.spring.size(), ahead.history.spring.size());
+    for (std::size_t k = 0; k < plain.history.spring.size(); ++k)
+      ASSERT_EQ(plain.history.spring[k].x, ahead.history.spring[k].x) << k;
+  }
+}
+
 // The same packing listed with a thin and a thick skin: identical bits, because both the
 // sums and the batches run over the touching pairs in list order only.
 TEST(PairKernelOracle, BitsDoNotDependOnTheSkin) {
