@@ -51,7 +51,7 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
   // Without a spill list every particle is this caller's.
   const std::uint32_t own_end = spill ? static_cast<std::uint32_t>(end) : 0xffffffffu;
   if (spill) spill->clear();
-  constexpr std::uint32_t kAhead = 6;
+  constexpr std::uint32_t kAhead = 24;
   const std::uint32_t last_pair = row[end] > 0 ? row[end] - 1 : 0;
   for (std::size_t i = begin; i < end; ++i) {
     const Vec3 xi_pos = pos[i];
@@ -95,10 +95,10 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
   return tally;
 }
 
-// Particles from which the gather fetches each pair's partner ahead (pair k + 6 while pair k
+// Particles from which the gather fetches each pair's partner ahead (pair k + 24 while pair k
 // is gathered: its position, velocities, and its force and torque lines for the scatter's
 // writes). The hardware cannot guess these indirect loads once the arrays are out of cache
-// (1e6, interleaved: 6.2-7.4 M to 7.5-9.4 M particle-steps/s), while in cache the extra loads
+// (1e6, interleaved: 6.6-7.0 M to 9.1-9.8 M particle-steps/s), while in cache the extra loads
 // cost up to a quarter (1e3: 15.7 M to 11.9 M). README, Speed.
 constexpr std::size_t kPrefetchFrom = 50000;
 
