@@ -60,6 +60,7 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
       if constexpr (kPrefetch) {
         const std::uint32_t ahead = nb[std::min(k + kAhead, last_pair)];
         __builtin_prefetch(&pos[ahead]);
+        __builtin_prefetch(&radius[ahead]);
         if constexpr (Law::kTangential) {  // for the relative velocity at the contact
           __builtin_prefetch(&p.vel[ahead]);
           __builtin_prefetch(&p.omega[ahead]);
@@ -96,7 +97,7 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
 }
 
 // Particles from which the gather fetches each pair's partner ahead (pair k + 24 while pair k
-// is gathered: its position, velocities, and its force and torque lines for the scatter's
+// is gathered: its position, radius, velocities, and its force and torque lines for the scatter's
 // writes). The hardware cannot guess these indirect loads once the arrays are out of cache
 // (1e6, interleaved: 6.6-7.0 M to 9.1-9.8 M particle-steps/s), while in cache the extra loads
 // cost up to a quarter (1e3: 15.7 M to 11.9 M). README, Speed.
