@@ -379,7 +379,15 @@ RunSummary Scheduler::run() {
       tx.commit();
       continue;
     }
-    for (const auto& c : executor_.wait(opt_.poll)) {
+    const auto done = executor_.wait(opt_.poll);
+    // A job already waiting (another stage's, another history's) starts before the results
+    // are ingested, so that the ingestion (about 4 ms a job) overlaps its run instead of
+    // holding the freed slot. Which jobs run does not change: only jobs known before these
+    // results can start here, and a probe's start checkpoint only shortens its compression.
+    if (!done.empty())
+      while (executor_.running() < opt_.slots && launch_next()) {
+      }
+    for (const auto& c : done) {
       dirty = true;
       handle(c);
       ++result.handled;

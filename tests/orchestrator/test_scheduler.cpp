@@ -418,10 +418,12 @@ TEST(Scheduler, StaleRunningJobsAreRequeuedWithTheNextAttempt) {
   });
   auto o = h.options(3);
   o.host = "dead-host";
-  o.crash_after = 1;  // dies with two attempts running
+  // Dies with three attempts running: the waiting fourth job took the first one's slot before
+  // that result was handled.
+  o.crash_after = 1;
   h.run(first, o);
-  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM attempts WHERE state='running'"), 2);
-  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM jobs WHERE state='running'"), 2);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM attempts WHERE state='running'"), 3);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM jobs WHERE state='running'"), 3);
 
   h.reopen();
   FakeExecutor second(test::fake_ok);
@@ -432,12 +434,33 @@ TEST(Scheduler, StaleRunningJobsAreRequeuedWithTheNextAttempt) {
   EXPECT_EQ(s.jobs_done, 4);
   EXPECT_EQ(
       h.scalar("SELECT COUNT(*) FROM attempts WHERE state='lost' AND reason='orchestrator_died'"),
-      2);
+      3);
   EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM sessions WHERE end_reason='died'"), 1);
   std::multiset<int> numbers(second.launched_attempt_numbers.begin(),
                              second.launched_attempt_numbers.end());
-  EXPECT_EQ(numbers, (std::multiset<int>{1, 2, 2}));
+  EXPECT_EQ(numbers, (std::multiset<int>{2, 2, 2}));
   EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM jobs WHERE failures > 0"), 0);  // lost is not a failure
+}
+
+// A waiting job takes the freed slot before the result that freed it is ingested, so that
+// the ingestion overlaps the next run rather than holding the slot.
+TEST(Scheduler, AWaitingJobStartsBeforeTheFinishedResultIsIngested) {
+  Harness h(grid_study({0.6, 0.61, 0.62, 0.63}, {0.01}));
+  FakeExecutor ex([](const json& j, int a) {
+    auto o = test::fake_ok(j, a);
+    o.ticks = j["protocol"]["phi"] == 0.6 ? 1 : 5;
+    return o;
+  });
+  auto s = h.run(ex, h.options(3));
+  EXPECT_TRUE(s.finished);
+  EXPECT_EQ(s.jobs_done, 4);
+  auto first_event = [&](const char* kind, double phi) {
+    return h.scalar(fmt::format(
+        "SELECT MIN(e.id) FROM events e JOIN jobs j ON j.id = e.job_id WHERE e.kind = '{}'"
+        " AND json_extract(j.spec, '$.protocol.phi') = {}",
+        kind, phi));
+  };
+  EXPECT_LT(first_event("attempt.launched", 0.63), first_event("result.ingested", 0.6));
 }
 
 TEST(Scheduler, OrphanThatFinishedIsIngestedNotRerun) {
