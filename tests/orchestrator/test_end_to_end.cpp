@@ -29,12 +29,7 @@ using ::jamlab::test::wait_exit;
 
 using test::bin_dir;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::slurp;
 
 std::string jamlab() {
   return (bin_dir() / "jamlab").string();

@@ -41,11 +41,7 @@ LaunchRequest request(const TempDir& dir, std::int64_t id, double phi, double ti
 }
 
 std::vector<Completion> wait_all(LocalExecutor& e, double seconds = 20) {
-  std::vector<Completion> all;
-  auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (e.running() > 0 && std::chrono::steady_clock::now() < until)
-    for (auto& c : e.wait(std::chrono::milliseconds(100))) all.push_back(c);
-  return all;
+  return test::wait_all(e, seconds);
 }
 
 TEST(LocalExecutor, RunsWorkersAndReportsExitCodes) {
@@ -114,12 +110,7 @@ TEST(LocalExecutor, ReattachAdoptsALiveWorkerOnly) {
   EXPECT_EQ(second.reattach(rec), Reattach::gone);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::slurp;
 
 // `jamlab run` with the script worker, SIGKILLed twice mid-run: the third run finishes the
 // study with every job run to completion exactly as often as needed and nothing duplicated.

@@ -31,12 +31,7 @@ using test::bin_dir;
 using test::TempDir;
 using Clock = std::chrono::steady_clock;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::slurp;
 
 // Skips the test (with start-local's reason) unless the fixture's cluster is up.
 #define REQUIRE_SLURM()                                                                         \

@@ -39,11 +39,7 @@ LaunchRequest job(const TempDir& dir, std::int64_t id, double phi) {
 }
 
 std::vector<Completion> wait_all(LocalExecutor& e, double seconds = 60) {
-  std::vector<Completion> all;
-  auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (e.running() > 0 && std::chrono::steady_clock::now() < until)
-    for (auto& c : e.wait(std::chrono::milliseconds(100))) all.push_back(c);
-  return all;
+  return test::wait_all(e, seconds);
 }
 
 nlohmann::json result(const LaunchRequest& r) {
@@ -55,12 +51,7 @@ bool gone(std::int64_t pid) {
   return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::slurp;
 
 // The second job runs in the spare started with the first, with its own files, and gives the
 // bits a worker started for it gives.

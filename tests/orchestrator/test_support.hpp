@@ -3,13 +3,18 @@
 // executor (phi_c per force law, the paper's power laws above it).
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "exec/fake_executor.hpp"
+#include "exec/local_executor.hpp"
 
 namespace jamlab::orch::test {
 
@@ -21,6 +26,23 @@ inline std::filesystem::path source_dir() {
 inline std::filesystem::path bin_dir() {
   const char* b = std::getenv("JAMLAB_BIN");
   return b ? b : JAMLAB_BIN_DIR;
+}
+
+// A file's whole content ("" when it cannot be read).
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Waits for every running attempt of `e`, at most `seconds`; their completions.
+inline std::vector<Completion> wait_all(LocalExecutor& e, double seconds) {
+  std::vector<Completion> all;
+  auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (e.running() > 0 && std::chrono::steady_clock::now() < until)
+    for (auto& c : e.wait(std::chrono::milliseconds(100))) all.push_back(c);
+  return all;
 }
 
 class TempDir {
