@@ -21,19 +21,36 @@
 
 namespace jamlab::orch {
 
-bool process_alive(std::int64_t pid, const std::string& needle) {
+namespace {
+
+// Whether pid is live and not a zombie (finished, waiting to be reaped by whoever inherited it).
+bool running_process(std::int64_t pid) {
   if (pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno != EPERM)) return false;
   std::ifstream stat(fmt::format("/proc/{}/stat", pid));
   std::string line;
   if (!std::getline(stat, line)) return false;
   auto close = line.rfind(')');
-  if (close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z')
-    return false;  // finished, waiting to be reaped by whoever inherited it
-  if (needle.empty()) return true;
+  return !(close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z');
+}
+
+bool command_line_mentions(std::int64_t pid, const std::string& needle) {
   std::ifstream cmd(fmt::format("/proc/{}/cmdline", pid), std::ios::binary);
   std::stringstream ss;
   ss << cmd.rdbuf();
-  if (ss.str().find(needle) != std::string::npos) return true;
+  return ss.str().find(needle) != std::string::npos;
+}
+
+}  // namespace
+
+bool process_alive(std::int64_t pid, const std::string& needle) {
+  return running_process(pid) && (needle.empty() || command_line_mentions(pid, needle));
+}
+
+bool worker_alive(std::int64_t pid, const std::filesystem::path& dir) {
+  // With a trailing separator: attempt-1 must not match attempt-12.
+  const std::string needle = (dir / "").string();
+  if (!running_process(pid)) return false;
+  if (command_line_mentions(pid, needle)) return true;
   for (int fd : {1, 2}) {
     std::error_code ec;
     auto target = std::filesystem::read_symlink(fmt::format("/proc/{}/fd/{}", pid, fd), ec);
@@ -49,13 +66,13 @@ std::string read_heartbeat(const std::filesystem::path& work_dir) {
   return s;
 }
 
-std::optional<std::int64_t> find_process(const std::string& needle) {
+std::optional<std::int64_t> find_worker(const std::filesystem::path& dir) {
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
     const std::string name = e.path().filename().string();
     if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
     std::int64_t pid = std::stoll(name);
-    if (pid != ::getpid() && process_alive(pid, needle)) return pid;
+    if (pid != ::getpid() && worker_alive(pid, dir)) return pid;
   }
   return std::nullopt;
 }
@@ -193,7 +210,7 @@ std::vector<Completion> LocalExecutor::poll_once() {
       c.message = hung;
       finished = true;
     } else if (p.adopted) {
-      finished = !process_alive(p.pid, (p.work_dir / "").string());
+      finished = !worker_alive(p.pid, p.work_dir);
       if (finished) c.message = "re-attached process ended; exit status unknown";
     } else {
       int status = 0;
@@ -248,10 +265,8 @@ Reattach LocalExecutor::reattach(const AttemptRecord& a) {
   // same rather than run a second time beside itself.
   if (!a.host.empty() && a.host != host_name()) return Reattach::gone;
   if (a.host.empty() && a.pid) return Reattach::gone;
-  // The directory with a trailing separator: attempt-1 must not match attempt-12.
-  const std::string needle = (a.work_dir / "").string();
-  std::optional<std::int64_t> pid = a.pid ? a.pid : find_process(needle);
-  if (!pid || !process_alive(*pid, needle)) return Reattach::gone;
+  std::optional<std::int64_t> pid = a.pid ? a.pid : find_worker(a.work_dir);
+  if (!pid || !worker_alive(*pid, a.work_dir)) return Reattach::gone;
   double now = now_seconds();
   procs_[a.attempt_id] = Proc{
       *pid, a.started_at, a.timeout_s,     true, a.work_dir, a.hang_s, read_heartbeat(a.work_dir),
@@ -265,7 +280,7 @@ void LocalExecutor::cancel(std::int64_t attempt_id) {
   auto& p = it->second;
   ::kill(-static_cast<pid_t>(p.pid), SIGTERM);
   for (int i = 0; i < 100; ++i) {
-    bool gone = p.adopted ? !process_alive(p.pid, (p.work_dir / "").string())
+    bool gone = p.adopted ? !worker_alive(p.pid, p.work_dir)
                           : ::waitpid(static_cast<pid_t>(p.pid), nullptr, WNOHANG) != 0;
     if (gone) {
       forget(it);

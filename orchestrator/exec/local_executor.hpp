@@ -55,14 +55,17 @@ class LocalExecutor : public Executor {
 // The worker's heartbeat file (docs/worker-contract.md, Progress); "" when there is none.
 std::string read_heartbeat(const std::filesystem::path& work_dir);
 
-// A live process whose command line or stdout or stderr file mentions `needle`, if any (an
-// attempt whose pid was never recorded because the orchestrator died between launching it and
-// recording the launch).
-std::optional<std::int64_t> find_process(const std::string& needle);
-
-// True while pid is a live (not zombie) process whose command line or stdout or stderr file
-// mentions `needle`: a recorded pid may have been reused by an unrelated process since. (A
-// spare's command line names no job; the files it took on with its job do.)
+// True while pid is a live (not zombie) process whose command line mentions `needle`:
+// a recorded pid may have been reused by an unrelated process since.
 bool process_alive(std::int64_t pid, const std::string& needle);
+
+// True while pid is a live worker of the attempt directory `dir`: its command line names the
+// directory, or, for a job run by a spare (whose command line names no job), its stdout or
+// stderr file lies in it.
+bool worker_alive(std::int64_t pid, const std::filesystem::path& dir);
+
+// A live worker of the attempt directory `dir`, if any (an attempt whose pid was never
+// recorded because the orchestrator died between launching it and recording the launch).
+std::optional<std::int64_t> find_worker(const std::filesystem::path& dir);
 
 }  // namespace jamlab::orch

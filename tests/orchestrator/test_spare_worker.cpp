@@ -138,15 +138,15 @@ TEST(SpareWorker, IsReapedWithTheExecutorAndItsWorkerIsFoundByItsFiles) {
          {{"phi", 0.62}, {"rate", 0.2}}}}.dump(1);  // a hundred times slower
     auto info = e.launch(long_job);
     ASSERT_EQ(info.pid, spare);
-    const std::string needle = (long_job.work_dir / "").string();
     bool found = false;
     for (int i = 0; i < 100 && !found; ++i) {
-      found = process_alive(spare, needle);
+      found = worker_alive(spare, long_job.work_dir);
       if (!found) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     EXPECT_TRUE(found);
-    EXPECT_FALSE(process_alive(spare, (dir / "a1/").string()));
-    EXPECT_EQ(find_process(needle), std::optional<std::int64_t>(spare));
+    EXPECT_FALSE(process_alive(spare, long_job.work_dir.string()));  // its command line: no
+    EXPECT_FALSE(worker_alive(spare, dir / "a1"));
+    EXPECT_EQ(find_worker(long_job.work_dir), std::optional<std::int64_t>(spare));
     e.cancel(2);
     ASSERT_TRUE(e.spare_pid());
     spare = *e.spare_pid();
