@@ -98,12 +98,7 @@ class VelocityVerlet {
           if (!buffers_.split_for(sys.list, n)) buffers_.split(sys.list, n);
         }  // implicit barrier: the list and the split are ready
       }
-      buffers_.zero(p, t, Law::kTangential);
-      mine.tally = accumulate_contact_forces(
-          p, box, sys.list, history, law_, dt_, buffers_.begin(t), buffers_.end(t), p.force.data(),
-          Law::kTangential ? p.torque.data() : nullptr, buffers_.spill(t));
-#pragma omp barrier
-      buffers_.add_spills(p, t, Law::kTangential);
+      mine.tally = thread_contact_forces(p, box, sys.list, history, law_, dt_, buffers_, t);
       KickSums k;
       for (std::size_t i = buffers_.begin(t); i < buffers_.end(t); ++i) kick_second(p, i, h, k);
       mine.kinetic = k.kinetic2, mine.rotational = k.rotational2, mine.max_speed2 = k.max_speed2;

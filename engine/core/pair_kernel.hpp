@@ -116,6 +116,22 @@ ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
                                                                  begin, end, force, torque, spill);
 }
 
+// Thread t's share, called by every thread of a parallel region: the contact forces of its
+// rows, written in place on its particles, then, after a barrier, the other threads' spills
+// that land on them (thread_buffers.hpp). The split must be ready for this list.
+template <class Law>
+ForceTally thread_contact_forces(Particles& p, const PeriodicBox& box, const NeighbourList& nl,
+                                 TangentialHistory* history, const Law& law, double dt,
+                                 ThreadBuffers& buffers, int t) {
+  buffers.zero(p, t, Law::kTangential);
+  const ForceTally tally = accumulate_contact_forces(
+      p, box, nl, history, law, dt, buffers.begin(t), buffers.end(t), p.force.data(),
+      Law::kTangential ? p.torque.data() : nullptr, buffers.spill(t));
+#pragma omp barrier
+  buffers.add_spills(p, t, Law::kTangential);
+  return tally;
+}
+
 // Contact forces and torques on every particle for the current positions (see
 // accumulate_contact_forces), split between threads as thread_buffers.hpp explains.
 template <class Law>
@@ -135,12 +151,7 @@ ForceTally compute_contact_forces(Particles& p, const PeriodicBox& box, const Ne
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
-    buffers->zero(p, t, Law::kTangential);
-    partial[t] = accumulate_contact_forces(
-        p, box, nl, history, law, dt, buffers->begin(t), buffers->end(t), p.force.data(),
-        Law::kTangential ? p.torque.data() : nullptr, buffers->spill(t));
-#pragma omp barrier
-    buffers->add_spills(p, t, Law::kTangential);
+    partial[t] = thread_contact_forces(p, box, nl, history, law, dt, *buffers, t);
   }
   ForceTally total;
   for (const ForceTally& pt : partial) total.add(pt);
