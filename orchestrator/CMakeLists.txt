@@ -17,6 +17,7 @@ add_library(jamlab_orch STATIC
   logic/power_law_fit.cpp
   exec/local_executor.cpp
   exec/spare_worker.cpp
+  exec/spawn_in_group.cpp
   exec/dry_run_executor.cpp
   exec/fake_executor.cpp
   exec/attempt_verdict.cpp

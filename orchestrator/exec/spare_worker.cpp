@@ -10,6 +10,8 @@
 
 #include <cerrno>
 
+#include "exec/spawn_in_group.hpp"
+
 extern char** environ;
 
 namespace jamlab::orch {
@@ -27,21 +29,13 @@ std::vector<std::string> environment() {
 std::optional<SpareWorker> SpareWorker::start(const std::filesystem::path& worker) {
   int sv[2];
   if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) return std::nullopt;
-  std::string path = worker.string();
-  std::string flag = "--spare";
-  char* argv[] = {path.data(), flag.data(), nullptr};
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_adddup2(&fa, sv[1], 0);  // the copy loses close-on-exec
   posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
-  posix_spawnattr_setpgroup(&attr, 0);
   pid_t pid = -1;
-  const int rc = ::posix_spawn(&pid, argv[0], &fa, &attr, argv, environ);
-  posix_spawnattr_destroy(&attr);
+  const int rc = spawn_in_group({worker.string(), "--spare"}, fa, pid);
   posix_spawn_file_actions_destroy(&fa);
   ::close(sv[1]);
   if (rc != 0) {
