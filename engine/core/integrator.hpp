@@ -78,10 +78,14 @@ class VelocityVerlet {
     partials_.assign(threads, ThreadPartial{});
     StepReport r;
     TangentialHistory* history = Law::kTangential ? &sys.history : nullptr;
+    const bool split_ready = buffers_.split_for(sys.list, n);
 #pragma omp parallel num_threads(threads)
     {
       const int t = omp_get_thread_num();
-      const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
+      // The drift takes the particles whose forces this thread computes, so that between
+      // rebuilds no particle's lines move between cores twice a step.
+      const std::size_t lo = split_ready ? buffers_.begin(t) : n * t / threads;
+      const std::size_t hi = split_ready ? buffers_.end(t) : n * (t + 1) / threads;
       ThreadPartial& mine = partials_[t];
       for (std::size_t i = lo; i < hi; ++i) kick_drift(p, i, h, new_edge > 0, s, box);
       if (budget2 >= 0) mine.displacement2 = sys.list.max_displacement2(p, box, lo, hi);

@@ -10,6 +10,7 @@ jamlab_add_test(engine_unit_tests LABEL unit
     neighbour_list_test.cpp
     pair_kernel_oracle_test.cpp
     tangential_force_test.cpp
+    threaded_step_test.cpp
   LIBS jamlab_core)
 
 # Whole runs: conservation over many steps, checkpoints, stability, the worker binary.
