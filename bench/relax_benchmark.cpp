@@ -58,6 +58,7 @@ void relax(benchmark::State& state, const Scene& scene, Law (*make)(const SceneS
   for (double r : sys.particles.radius) mean_r += r;
   sys.list.set_skin(spec.protocol.skin * 2 * mean_r / sys.particles.size());
   vv.prepare(sys);
+  const long builds_before = sys.list.builds();
   long long steps = 0;
   for (auto _ : state) {
     for (int k = 0; k < 100; ++k) vv.step(sys);
@@ -69,6 +70,7 @@ void relax(benchmark::State& state, const Scene& scene, Law (*make)(const SceneS
   state.counters["bytes_per_particle"] = bytes_per_particle(sys);
   // What the process holds, all of it (binary, allocator, buffers): the honest upper bound.
   state.counters["rss_bytes_per_particle"] = resident_bytes() / n;
+  state.counters["list_builds"] = static_cast<double>(sys.list.builds() - builds_before);
   state.counters["pairs_per_particle"] = static_cast<double>(sys.list.pairs()) / n;
   state.counters["phi"] = sys.phi();
   state.counters["threads"] = threads;
