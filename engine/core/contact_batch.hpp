@@ -112,7 +112,8 @@ class ContactBatch {
   // Adds the reactions of contacts [0, n) to both grains, in list order, and stores springs.
   // Particles from `own_end` on belong to another thread: their reactions go to `spill`.
   [[gnu::noinline]] void scatter(int n, Vec3* force, Vec3* torque, Vec3* spring,
-                                 std::uint32_t own_end, std::vector<Spill>* spill) const {
+                                 std::uint32_t own_end,
+                                 std::vector<SpillFor<Law::kTangential>>* spill) const {
     for (int m = 0; m < n; ++m) {
       const Vec3 f{fx_[m], fy_[m], fz_[m]};
       const std::uint32_t j = pj_[m];
@@ -131,7 +132,7 @@ class ContactBatch {
         if (j < own_end)
           force[j] -= f;
         else
-          spill->push_back({j, -f, Vec3{}});
+          spill->push_back({j, -f});
       }
     }
   }

@@ -37,7 +37,8 @@ namespace jamlab {
 template <class Law, bool kPrefetch>
 ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const NeighbourList& nl,
                            TangentialHistory* history, const Law& law, double dt, std::size_t begin,
-                           std::size_t end, Vec3* force, Vec3* torque, std::vector<Spill>* spill) {
+                           std::size_t end, Vec3* force, Vec3* torque,
+                           std::vector<SpillFor<Law::kTangential>>* spill) {
   ContactBatch<Law> batch;
   ForceTally tally;
   const std::uint32_t* row = nl.row_start.data();
@@ -109,7 +110,7 @@ ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
                                      const NeighbourList& nl, TangentialHistory* history,
                                      const Law& law, double dt, std::size_t begin, std::size_t end,
                                      Vec3* force, Vec3* torque,
-                                     std::vector<Spill>* spill = nullptr) {
+                                     std::vector<SpillFor<Law::kTangential>>* spill = nullptr) {
   return p.size() >= kPrefetchFrom ? accumulate_rows<Law, true>(p, box, nl, history, law, dt, begin,
                                                                 end, force, torque, spill)
                                    : accumulate_rows<Law, false>(p, box, nl, history, law, dt,
@@ -126,9 +127,9 @@ ForceTally thread_contact_forces(Particles& p, const PeriodicBox& box, const Nei
   buffers.zero(p, t, Law::kTangential);
   const ForceTally tally = accumulate_contact_forces(
       p, box, nl, history, law, dt, buffers.begin(t), buffers.end(t), p.force.data(),
-      Law::kTangential ? p.torque.data() : nullptr, buffers.spill(t));
+      Law::kTangential ? p.torque.data() : nullptr, buffers.spill<Law::kTangential>(t));
 #pragma omp barrier
-  buffers.add_spills(p, t, Law::kTangential);
+  buffers.add_spills<Law::kTangential>(p, t);
   return tally;
 }
 

@@ -23,15 +23,18 @@ void ThreadBuffers::zero(Particles& p, int t, bool with_torque) const {
   if (with_torque) std::fill(p.torque.begin() + begin(t), p.torque.begin() + end(t), Vec3{});
 }
 
-void ThreadBuffers::add_spills(Particles& p, int t, bool with_torque) const {
+template <bool kTorque>
+void ThreadBuffers::add_spills(Particles& p, int t) const {
   const std::size_t lo = begin(t), hi = end(t);
   for (int u = 0; u < t; ++u) {
-    for (const Spill& s : spill_[u]) {
+    for (const SpillFor<kTorque>& s : spills_of<kTorque>(u)) {
       if (s.j < lo || s.j >= hi) continue;
       p.force[s.j] += s.force;
-      if (with_torque) p.torque[s.j] += s.torque;
+      if constexpr (kTorque) p.torque[s.j] += s.torque;
     }
   }
 }
+template void ThreadBuffers::add_spills<true>(Particles&, int) const;
+template void ThreadBuffers::add_spills<false>(Particles&, int) const;
 
 }  // namespace jamlab

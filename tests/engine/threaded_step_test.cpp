@@ -17,15 +17,16 @@ namespace jamlab {
 namespace {
 
 // `dimers` touching pairs of grains on a cubic lattice of spacing 8 R, each pair along a
-// random axis and spinning at random; partners get unrelated indices, so that about half of
-// the pairs straddle the threads' split.
+// random axis and (with friction) spinning at random; partners get unrelated indices, so that about
+// half of the pairs straddle the threads' split.
 System dimer_gas(const SceneSpec& s, int dimers) {
   const int side = static_cast<int>(std::ceil(std::cbrt(dimers)));
   const double a = 8 * s.radius;
   System sys;
   sys.box.edge = side * a;
   const std::size_t n = 2 * static_cast<std::size_t>(dimers);
-  sys.particles.resize(n, true);
+  const bool spin = s.friction > 0;  // frictionless scenes carry no rotation
+  sys.particles.resize(n, spin);
   std::fill(sys.particles.radius.begin(), sys.particles.radius.end(), s.radius);
   sys.particles.set_masses(s.density);
   std::vector<std::uint32_t> slot(n);
@@ -44,7 +45,8 @@ System dimer_gas(const SceneSpec& s, int dimers) {
       const double sign = side_of_pair == 0 ? 1 : -1;
       sys.particles.pos[i] = site + axis * (sign * 0.995 * s.radius);  // overlap 0.01 R
       sys.particles.vel[i] = drift;
-      sys.particles.omega[i] = Vec3{gauss(rng), gauss(rng), gauss(rng)} * (speed / s.radius);
+      if (spin)
+        sys.particles.omega[i] = Vec3{gauss(rng), gauss(rng), gauss(rng)} * (speed / s.radius);
     }
   }
   sys.list.set_skin(0.02 * s.radius);
@@ -59,13 +61,12 @@ void expect_same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b, co
   }
 }
 
-TEST(ThreadedStep, MatchesOneThreadBitForBitWhenEveryGrainHasOneContact) {
-  const SceneSpec s = test::glass(0.3);
-  const HertzMindlin<true> law = make_hertz_mindlin<true>(s);
+template <class Law>
+void expect_two_threads_match_one(const SceneSpec& s, const Law& law) {
   const double dt = 0.05 * reference_time(s), damping = 0.02 / reference_time(s);
   System one = dimer_gas(s, 600), two = one;
-  VelocityVerlet<HertzMindlin<true>> serial(law, dt, damping, damping, 1);
-  VelocityVerlet<HertzMindlin<true>> threaded(law, dt, damping, damping, 2);
+  VelocityVerlet<Law> serial(law, dt, damping, damping, 1);
+  VelocityVerlet<Law> threaded(law, dt, damping, damping, 2);
   serial.evaluate(one);
   threaded.evaluate(two);
   // Pairs whose reaction crosses the split, as the threaded step will make it.
@@ -93,9 +94,24 @@ TEST(ThreadedStep, MatchesOneThreadBitForBitWhenEveryGrainHasOneContact) {
   expect_same_bits(one.particles.pos, two.particles.pos, "position");
   expect_same_bits(one.particles.vel, two.particles.vel, "velocity");
   expect_same_bits(one.particles.force, two.particles.force, "force");
-  expect_same_bits(one.particles.omega, two.particles.omega, "angular velocity");
-  expect_same_bits(one.particles.torque, two.particles.torque, "torque");
-  expect_same_bits(one.history.spring, two.history.spring, "spring");
+  if constexpr (Law::kTangential) {
+    expect_same_bits(one.particles.omega, two.particles.omega, "angular velocity");
+    expect_same_bits(one.particles.torque, two.particles.torque, "torque");
+    expect_same_bits(one.history.spring, two.history.spring, "spring");
+  }
+}
+
+// Spills carry torques with tangential forces and forces alone without (thread_buffers.hpp).
+TEST(ThreadedStep, MatchesOneThreadBitForBitWhenEveryGrainHasOneContact) {
+  const SceneSpec s = test::glass(0.3);
+  expect_two_threads_match_one(s, make_hertz_mindlin<true>(s));
+}
+
+TEST(ThreadedStep, FrictionlessMatchesOneThreadBitForBitWhenEveryGrainHasOneContact) {
+  const SceneSpec s = test::glass(0);
+  HertzFrictionless law;
+  law.kn = make_hertz_normal(s).kn;
+  expect_two_threads_match_one(s, law);
 }
 
 }  // namespace
