@@ -110,29 +110,23 @@ class ContactBatch {
   }
 
   // Adds the reactions of contacts [0, n) to both grains, in list order, and stores springs.
-  // Particles from `own_end` on belong to another thread: their reactions go to `spill`.
+  // Particles from sink->own_end on belong to a later thread: their reactions are summed into
+  // their spill slots (thread_buffers.hpp).
   [[gnu::noinline]] void scatter(int n, Vec3* force, Vec3* torque, Vec3* spring,
-                                 std::uint32_t own_end,
-                                 std::vector<SpillFor<Law::kTangential>>* spill) const {
+                                 const SpillSink& sink) const {
     for (int m = 0; m < n; ++m) {
       const Vec3 f{fx_[m], fy_[m], fz_[m]};
       const std::uint32_t j = pj_[m];
       force[pi_[m]] += f;
+      const bool own = j < sink.own_end;
+      Vec3* fj = own ? &force[j] : &sink.force[sink.slot[j - sink.own_end]];
+      *fj -= f;
       if constexpr (Law::kTangential) {
         const Vec3 q{qx_[m], qy_[m], qz_[m]};
         torque[pi_[m]] -= q * ai_[m];
         spring[pk_[m]] = Vec3{sx_[m], sy_[m], sz_[m]};
-        if (j < own_end) {
-          force[j] -= f;
-          torque[j] -= q * aj_[m];
-        } else {
-          spill->push_back({j, -f, -(q * aj_[m])});
-        }
-      } else {
-        if (j < own_end)
-          force[j] -= f;
-        else
-          spill->push_back({j, -f});
+        Vec3* tj = own ? &torque[j] : &sink.torque[sink.slot[j - sink.own_end]];
+        *tj -= q * aj_[m];
       }
     }
   }

@@ -37,8 +37,7 @@ namespace jamlab {
 template <class Law, bool kPrefetch>
 ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const NeighbourList& nl,
                            TangentialHistory* history, const Law& law, double dt, std::size_t begin,
-                           std::size_t end, Vec3* force, Vec3* torque,
-                           std::vector<SpillFor<Law::kTangential>>* spill) {
+                           std::size_t end, Vec3* force, Vec3* torque, const SpillSink& sink) {
   ContactBatch<Law> batch;
   ForceTally tally;
   const std::uint32_t* row = nl.row_start.data();
@@ -49,9 +48,7 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
   // A copy the stores below cannot alias: its edge and 1/edge stay in registers.
   const PeriodicBox cell = box;
   int n = 0, apart = 0;
-  // Without a spill list every particle is this caller's.
-  const std::uint32_t own_end = spill ? static_cast<std::uint32_t>(end) : 0xffffffffu;
-  if (spill) spill->clear();
+  const std::uint32_t own_end = sink.own_end;
   constexpr std::uint32_t kAhead = 24;
   const std::uint32_t last_pair = row[end] > 0 ? row[end] - 1 : 0;
   for (std::size_t i = begin; i < end; ++i) {
@@ -79,7 +76,7 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
       n += touching;
       if (n == batch.kCapacity) {
         batch.evaluate(n, law, p, spring, dt, tally);
-        batch.scatter(n, force, torque, spring, own_end, spill);
+        batch.scatter(n, force, torque, spring, sink);
         n = 0;
       }
       if constexpr (Law::kTangential) {  // a lost contact forgets its spring
@@ -91,7 +88,7 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
   }
   if (n > 0) {
     batch.evaluate(n, law, p, spring, dt, tally);
-    batch.scatter(n, force, torque, spring, own_end, spill);
+    batch.scatter(n, force, torque, spring, sink);
   }
   if constexpr (Law::kTangential) batch.forget_apart(apart, spring);
   return tally;
@@ -110,11 +107,11 @@ ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
                                      const NeighbourList& nl, TangentialHistory* history,
                                      const Law& law, double dt, std::size_t begin, std::size_t end,
                                      Vec3* force, Vec3* torque,
-                                     std::vector<SpillFor<Law::kTangential>>* spill = nullptr) {
+                                     const SpillSink& sink = SpillSink{}) {
   return p.size() >= kPrefetchFrom ? accumulate_rows<Law, true>(p, box, nl, history, law, dt, begin,
-                                                                end, force, torque, spill)
+                                                                end, force, torque, sink)
                                    : accumulate_rows<Law, false>(p, box, nl, history, law, dt,
-                                                                 begin, end, force, torque, spill);
+                                                                 begin, end, force, torque, sink);
 }
 
 // Thread t's share, called by every thread of a parallel region: the contact forces of its
@@ -127,9 +124,9 @@ ForceTally thread_contact_forces(Particles& p, const PeriodicBox& box, const Nei
   buffers.zero(p, t, Law::kTangential);
   const ForceTally tally = accumulate_contact_forces(
       p, box, nl, history, law, dt, buffers.begin(t), buffers.end(t), p.force.data(),
-      Law::kTangential ? p.torque.data() : nullptr, buffers.spill<Law::kTangential>(t));
+      Law::kTangential ? p.torque.data() : nullptr, buffers.sink(t));
 #pragma omp barrier
-  buffers.add_spills<Law::kTangential>(p, t);
+  buffers.add_spills(p, t, Law::kTangential);
   return tally;
 }
 

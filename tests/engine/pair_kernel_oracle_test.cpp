@@ -179,10 +179,10 @@ TEST(PairKernelOracle, PrefetchChangesNoBit) {
     std::vector<Vec3> fa(kN), fb(kN), qa(kN), qb(kN);
     const ForceTally ta = accumulate_rows<decltype(law), false>(
         plain.particles, plain.box, plain.list, &plain.history, law, 1e-9, 0, end, fa.data(),
-        qa.data(), nullptr);
+        qa.data(), SpillSink{});
     const ForceTally tb =
         accumulate_rows<decltype(law), true>(ahead.particles, ahead.box, ahead.list, &ahead.history,
-                                             law, 1e-9, 0, end, fb.data(), qb.data(), nullptr);
+                                             law, 1e-9, 0, end, fb.data(), qb.data(), SpillSink{});
     EXPECT_EQ(ta.contacts, tb.contacts);
     EXPECT_EQ(ta.virial_trace, tb.virial_trace);
     for (std::size_t i = 0; i < kN; ++i) {

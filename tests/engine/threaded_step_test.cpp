@@ -1,5 +1,5 @@
 // Two threads split the particles between them and pass the reactions across the split through
-// spill lists (thread_buffers.hpp). Where every grain has at most one contact no force is a
+// spill slots (thread_buffers.hpp). Where every grain has at most one contact no force is a
 // sum of two terms, so the order of summation cannot matter and two threads must give one
 // thread's bits exactly: a particle drifted twice or not at all, kicked by the wrong thread,
 // or a reaction lost or added twice, shows as a difference.
