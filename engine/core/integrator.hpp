@@ -87,7 +87,10 @@ class VelocityVerlet {
       const std::size_t lo = split_ready ? buffers_.begin(t) : n * t / threads;
       const std::size_t hi = split_ready ? buffers_.end(t) : n * (t + 1) / threads;
       ThreadPartial& mine = partials_[t];
-      for (std::size_t i = lo; i < hi; ++i) kick_drift(p, i, h, new_edge > 0, s, box);
+      for (std::size_t i = lo; i < hi; ++i) {
+        claim_ahead(p.pos, i, hi);
+        kick_drift(p, i, h, new_edge > 0, s, box);
+      }
       if (budget2 >= 0) mine.displacement2 = sys.list.max_displacement2(p, box, lo, hi);
 #pragma omp barrier
       // Every thread reaches the same verdict from the shared partials, so the serial block
@@ -104,7 +107,11 @@ class VelocityVerlet {
       }
       mine.tally = thread_contact_forces(p, box, sys.list, history, law_, dt_, buffers_, t);
       KickSums k;
-      for (std::size_t i = buffers_.begin(t); i < buffers_.end(t); ++i) kick_second(p, i, h, k);
+      for (std::size_t i = buffers_.begin(t); i < buffers_.end(t); ++i) {
+        claim_ahead(p.vel, i, buffers_.end(t));
+        if constexpr (Law::kTangential) claim_ahead(p.omega, i, buffers_.end(t));
+        kick_second(p, i, h, k);
+      }
       mine.kinetic = k.kinetic2, mine.rotational = k.rotational2, mine.max_speed2 = k.max_speed2;
     }
     for (const ThreadPartial& q : partials_) {
@@ -116,6 +123,14 @@ class VelocityVerlet {
     ++sys.step;
     sys.time += dt_;
     return r;
+  }
+
+  // Asks for write ownership of a[i + 16] ahead of the store: the other thread read the lines
+  // of the particles next to the split in its pair loop, and each store to such a line waits
+  // a round trip between the cores unless the claim is already under way.
+  static void claim_ahead(std::vector<Vec3>& a, std::size_t i, std::size_t end) {
+    constexpr std::size_t kAhead = 16;
+    if (i + kAhead < end) __builtin_prefetch(&a[i + kAhead], 1);
   }
 
   StepReport step_serial(System& sys, double new_edge) {
