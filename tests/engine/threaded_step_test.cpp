@@ -62,20 +62,21 @@ void expect_same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b, co
 }
 
 template <class Law>
-void expect_two_threads_match_one(const SceneSpec& s, const Law& law) {
+void expect_threads_match_one(const SceneSpec& s, const Law& law, int threads) {
   const double dt = 0.05 * reference_time(s), damping = 0.02 / reference_time(s);
   System one = dimer_gas(s, 600), two = one;
   VelocityVerlet<Law> serial(law, dt, damping, damping, 1);
-  VelocityVerlet<Law> threaded(law, dt, damping, damping, 2);
+  VelocityVerlet<Law> threaded(law, dt, damping, damping, threads);
   serial.evaluate(one);
   threaded.evaluate(two);
-  // Pairs whose reaction crosses the split, as the threaded step will make it.
-  ThreadBuffers split(2);
+  // Pairs whose reaction crosses a split, as the threaded step will make it.
+  ThreadBuffers split(threads);
   split.split(two.list, two.particles.size());
   int straddling = 0;
-  for (std::size_t i = 0; i < split.end(0); ++i)
-    for (std::uint32_t k = two.list.row_start[i]; k < two.list.row_start[i + 1]; ++k)
-      straddling += two.list.neighbour[k] >= split.end(0);
+  for (int t = 0; t < threads; ++t)
+    for (std::size_t i = split.begin(t); i < split.end(t); ++i)
+      for (std::uint32_t k = two.list.row_start[i]; k < two.list.row_start[i + 1]; ++k)
+        straddling += two.list.neighbour[k] >= split.end(t);
   EXPECT_GT(straddling, 100);
   long touching_steps = 0;
   for (int k = 0; k < 400; ++k) {
@@ -104,14 +105,20 @@ void expect_two_threads_match_one(const SceneSpec& s, const Law& law) {
 // Spills carry torques with tangential forces and forces alone without (thread_buffers.hpp).
 TEST(ThreadedStep, MatchesOneThreadBitForBitWhenEveryGrainHasOneContact) {
   const SceneSpec s = test::glass(0.3);
-  expect_two_threads_match_one(s, make_hertz_mindlin<true>(s));
+  expect_threads_match_one(s, make_hertz_mindlin<true>(s), 2);
+}
+
+// Three threads: the middle one both sends and receives spills.
+TEST(ThreadedStep, ThreeThreadsMatchOneBitForBitWhenEveryGrainHasOneContact) {
+  const SceneSpec s = test::glass(0.3);
+  expect_threads_match_one(s, make_hertz_mindlin<true>(s), 3);
 }
 
 TEST(ThreadedStep, FrictionlessMatchesOneThreadBitForBitWhenEveryGrainHasOneContact) {
   const SceneSpec s = test::glass(0);
   HertzFrictionless law;
   law.kn = make_hertz_normal(s).kn;
-  expect_two_threads_match_one(s, law);
+  expect_threads_match_one(s, law, 2);
 }
 
 }  // namespace
