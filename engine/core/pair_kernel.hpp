@@ -65,6 +65,9 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
           if (ahead < own_end) __builtin_prefetch(&torque[ahead], 1);
         }
         if (ahead < own_end) __builtin_prefetch(&force[ahead], 1);
+        // The arithmetic reads a batch's springs by gathers, all at once; fetching them 64
+        // pairs (24 lines) ahead gained 10-18% at 1e5 and 1e6 (README, Speed).
+        if constexpr (Law::kTangential) __builtin_prefetch(&spring[std::min(k + 64, last_pair)], 1);
       }
       const std::uint32_t j = nb[k];
       const Vec3 d = cell.minimum_image(xi_pos - pos[j]);
@@ -96,9 +99,9 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
 
 // Particles from which the gather fetches each pair's partner ahead (pair k + 24 while pair k
 // is gathered: its position, radius, velocities, and its force and torque lines for the scatter's
-// writes). The hardware cannot guess these indirect loads once the arrays are out of cache
-// (1e6, interleaved: 6.6-7.0 M to 9.1-9.8 M particle-steps/s), while in cache the extra loads
-// cost up to a quarter (1e3: 15.7 M to 11.9 M). README, Speed.
+// writes) and the spring of pair k + 64. The hardware cannot guess these indirect loads once the
+// arrays are out of cache (1e6, interleaved: 6.6-7.0 M to 9.1-9.8 M particle-steps/s), while in
+// cache the extra loads cost up to a quarter (1e3: 15.7 M to 11.9 M). README, Speed.
 constexpr std::size_t kPrefetchFrom = 50000;
 
 // accumulate_rows, with the prefetch from kPrefetchFrom particles on.
