@@ -41,8 +41,6 @@ class ThreadBuffers {
   std::size_t begin(int t) const { return bounds_[t]; }
   std::size_t end(int t) const { return bounds_[t + 1]; }
   SpillSink sink(int t);
-  // Distinct later-thread particles that thread t's rows reach.
-  std::size_t spill_slots(int t) const { return spill_[t].target.size(); }
 
   // By thread t, inside the parallel region: zero its particles' forces (and torques) and its
   // spill sums...
