@@ -59,15 +59,15 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
         const std::uint32_t ahead = nb[std::min(k + kAhead, last_pair)];
         __builtin_prefetch(&pos[ahead]);
         __builtin_prefetch(&radius[ahead]);
+        if (ahead < own_end) __builtin_prefetch(&force[ahead], 1);
         if constexpr (Law::kTangential) {  // for the relative velocity at the contact
           __builtin_prefetch(&p.vel[ahead]);
           __builtin_prefetch(&p.omega[ahead]);
           if (ahead < own_end) __builtin_prefetch(&torque[ahead], 1);
+          // The arithmetic reads a batch's springs by gathers, all at once; fetching them 64
+          // pairs (24 lines) ahead gained 10-18% at 1e5 and 1e6 (README, Speed).
+          __builtin_prefetch(&spring[std::min(k + 64, last_pair)], 1);
         }
-        if (ahead < own_end) __builtin_prefetch(&force[ahead], 1);
-        // The arithmetic reads a batch's springs by gathers, all at once; fetching them 64
-        // pairs (24 lines) ahead gained 10-18% at 1e5 and 1e6 (README, Speed).
-        if constexpr (Law::kTangential) __builtin_prefetch(&spring[std::min(k + 64, last_pair)], 1);
       }
       const std::uint32_t j = nb[k];
       const Vec3 d = cell.minimum_image(xi_pos - pos[j]);
