@@ -2,7 +2,11 @@
 // spill slots (thread_buffers.hpp). Where every grain has at most one contact no force is a
 // sum of two terms, so the order of summation cannot matter and two threads must give one
 // thread's bits exactly: a particle drifted twice or not at all, kicked by the wrong thread,
-// or a reaction lost or added twice, shows as a difference.
+// or a reaction lost or added twice, shows as a difference. Caveat, found late and not yet
+// understood: with friction the contact arithmetic's last bits can depend on where in its
+// batch a contact falls, which a split moves; another seed of this scene (drawn with
+// RandomStream) shows it at step 0 even without damping. This seed does not, and the
+// frictionless law shows it for neither.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -61,6 +65,20 @@ void expect_same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b, co
   }
 }
 
+// The largest number of touching partners any grain has: the test means nothing past one.
+int most_contacts(const System& sys) {
+  const Particles& p = sys.particles;
+  std::vector<int> contacts(p.size(), 0);
+  for (std::size_t i = 0; i + 1 < sys.list.row_start.size(); ++i)
+    for (std::uint32_t k = sys.list.row_start[i]; k < sys.list.row_start[i + 1]; ++k) {
+      const std::uint32_t j = sys.list.neighbour[k];
+      const Vec3 d = sys.box.minimum_image(p.pos[i] - p.pos[j]);
+      const double touch = p.radius[i] + p.radius[j];
+      if (dot(d, d) < touch * touch) ++contacts[i], ++contacts[j];
+    }
+  return *std::max_element(contacts.begin(), contacts.end());
+}
+
 template <class Law>
 void expect_threads_match_one(const SceneSpec& s, const Law& law, int threads) {
   const double dt = 0.05 * reference_time(s), damping = 0.02 / reference_time(s);
@@ -84,6 +102,7 @@ void expect_threads_match_one(const SceneSpec& s, const Law& law, int threads) {
     const double edge = k < 200 ? one.box.edge * (1 - 2e-6) : 0;
     const StepReport a = serial.step(one, edge);
     const StepReport b = threaded.step(two, edge);
+    ASSERT_LE(most_contacts(one), 1) << "step " << k;
     ASSERT_EQ(a.tally.contacts, b.tally.contacts) << "step " << k;
     ASSERT_NEAR(a.kinetic, b.kinetic, 1e-12 * a.kinetic) << "step " << k;  // sums in another order
     touching_steps += a.tally.contacts > 0;
