@@ -83,6 +83,13 @@ struct Harness {
   }
 };
 
+// A fake run in which the job at phi = 0.6 ends after one tick and every other after five.
+FakeOutcome phi_060_ends_first(const json& j, int attempt) {
+  auto o = test::fake_ok(j, attempt);
+  o.ticks = j["protocol"]["phi"] == 0.6 ? 1 : 5;
+  return o;
+}
+
 json grid_study(std::vector<double> phis, std::vector<double> rates) {
   return {{"name", "grid"},
           {"seed", 1},
@@ -411,11 +418,7 @@ TEST(Scheduler, TimedOutAttemptsAreKilledAndRetried) {
 
 TEST(Scheduler, StaleRunningJobsAreRequeuedWithTheNextAttempt) {
   Harness h(grid_study({0.6, 0.61, 0.62, 0.63}, {0.01}));
-  FakeExecutor first([](const json& j, int a) {
-    auto o = test::fake_ok(j, a);
-    o.ticks = j["protocol"]["phi"] == 0.6 ? 1 : 5;
-    return o;
-  });
+  FakeExecutor first(phi_060_ends_first);
   auto o = h.options(3);
   o.host = "dead-host";
   // Dies with three attempts running: the waiting fourth job took the first one's slot before
@@ -446,11 +449,7 @@ TEST(Scheduler, StaleRunningJobsAreRequeuedWithTheNextAttempt) {
 // the ingestion overlaps the next run rather than holding the slot.
 TEST(Scheduler, AWaitingJobStartsBeforeTheFinishedResultIsIngested) {
   Harness h(grid_study({0.6, 0.61, 0.62, 0.63}, {0.01}));
-  FakeExecutor ex([](const json& j, int a) {
-    auto o = test::fake_ok(j, a);
-    o.ticks = j["protocol"]["phi"] == 0.6 ? 1 : 5;
-    return o;
-  });
+  FakeExecutor ex(phi_060_ends_first);
   auto s = h.run(ex, h.options(3));
   EXPECT_TRUE(s.finished);
   EXPECT_EQ(s.jobs_done, 4);
@@ -465,11 +464,7 @@ TEST(Scheduler, AWaitingJobStartsBeforeTheFinishedResultIsIngested) {
 
 TEST(Scheduler, OrphanThatFinishedIsIngestedNotRerun) {
   Harness h(grid_study({0.6, 0.61}, {0.01}));
-  FakeExecutor first([](const json& j, int a) {
-    auto o = test::fake_ok(j, a);
-    o.ticks = j["protocol"]["phi"] == 0.6 ? 1 : 5;
-    return o;
-  });
+  FakeExecutor first(phi_060_ends_first);
   auto o = h.options(2);
   o.host = "dead-host";
   o.crash_after = 1;
@@ -493,11 +488,7 @@ TEST(Scheduler, OrphanThatFinishedIsIngestedNotRerun) {
 
 TEST(Scheduler, LiveProcessIsAdoptedNotRerun) {
   Harness h(grid_study({0.6, 0.61}, {0.01}));
-  FakeExecutor first([](const json& j, int a) {
-    auto o = test::fake_ok(j, a);
-    o.ticks = j["protocol"]["phi"] == 0.6 ? 1 : 5;
-    return o;
-  });
+  FakeExecutor first(phi_060_ends_first);
   auto o = h.options(2);
   o.host = "dead-host";
   o.crash_after = 1;
