@@ -3,10 +3,11 @@
 // sum of two terms, so the order of summation cannot matter and two threads must give one
 // thread's bits exactly: a particle drifted twice or not at all, kicked by the wrong thread,
 // or a reaction lost or added twice, shows as a difference. Caveat, found late and not yet
-// understood: with friction the contact arithmetic's last bits can depend on where in its
-// batch a contact falls, which a split moves; another seed of this scene (drawn with
-// RandomStream) shows it at step 0 even without damping. This seed does not, and the
-// frictionless law shows it for neither.
+// understood: with friction a contact's last bits can depend on where in its batch it falls,
+// which a split moves. Seed 8 of this scene shows it at step 0: the force of one contact
+// differs in its last bit between the batches where it ends a full vector and those where
+// copies of it pad the vector, also with the batch's loop cut into fixed 8-lane vectors.
+// Seed 7 does not, and the frictionless law shows it for neither.
 #include <gtest/gtest.h>
 
 #include <algorithm>
