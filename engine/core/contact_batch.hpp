@@ -16,8 +16,9 @@ namespace jamlab {
 template <class Law>
 class ContactBatch {
  public:
-  // Lanes of the widest vector (8 doubles, AVX-512); every width below divides it, so the
-  // padded batch never leaves a remainder loop, whose scalar code could round differently.
+  // Lanes of the widest vector (8 doubles, AVX-512); every width below divides it. Padding
+  // gives every lane valid input; it does not make the compiler's main loop and remainder
+  // round alike, which is the arithmetic's own job (the fma below).
   static constexpr int kLanes = 8;
   static constexpr int kCapacity = 256;  // contacts; 256 x ~17 arrays stay in L1/L2
 
@@ -92,7 +93,10 @@ class ContactBatch {
           sx *= slide, sy *= slide, sz *= slide;
         }
         sx_[m] = sx, sy_[m] = sy, sz_[m] = sz;
-        fx += sx, fy += sy, fz += sz;
+        // An explicit fma: left to contraction, the compiler's 16-lane main loop rounded
+        // n fn + s in two steps and its 8-lane remainder in one, so a contact's force depended
+        // on its slot in the batch (tests/engine/contact_batch_test.cpp).
+        fx = std::fma(nx, fn, sx), fy = std::fma(ny, fn, sy), fz = std::fma(nz, fn, sz);
         // n x F_t: the torque on either grain is minus its lever arm times this.
         qx_[m] = ny * sz - nz * sy, qy_[m] = nz * sx - nx * sz, qz_[m] = nx * sy - ny * sx;
         ai_[m] = ai, aj_[m] = aj;

@@ -8,9 +8,9 @@
 // pairs do not touch, in no pattern); perf put 88% of a step in that loop.
 //   1. gather: every list pair's separation; the touching ones are appended to the batch
 //      without a branch, and the others are listed so that their springs are cleared;
-//   2. arithmetic: the batch's contacts across SIMD lanes, every contact by the same vector
-//      code (the batch is padded to whole vectors), so its bits never depend on where in a
-//      batch it fell;
+//   2. arithmetic: the batch's contacts across SIMD lanes, padded to whole vectors, and no
+//      contact's bits depend on where in a batch it fell (contact_batch_test.cpp checks every
+//      slot: the main vector loop and its remainder must round alike);
 //   3. scatter: forces, torques and springs back to the particles, in list order.
 // The arithmetic is that of reference_contact_forces() (pair_kernel_reference.hpp), the
 // oracle it is tested against; only the order of the sums differs.

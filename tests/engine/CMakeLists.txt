@@ -2,6 +2,7 @@
 jamlab_add_test(engine_unit_tests LABEL unit
   SOURCES
     conservation_test.cpp
+    contact_batch_test.cpp
     fast_pow_test.cpp
     force_law_test.cpp
     hertz_impact_test.cpp

@@ -2,12 +2,10 @@
 // spill slots (thread_buffers.hpp). Where every grain has at most one contact no force is a
 // sum of two terms, so the order of summation cannot matter and two threads must give one
 // thread's bits exactly: a particle drifted twice or not at all, kicked by the wrong thread,
-// or a reaction lost or added twice, shows as a difference. Caveat, found late and not yet
-// understood: with friction a contact's last bits can depend on where in its batch it falls,
-// which a split moves. Seed 8 of this scene shows it at step 0: the force of one contact
-// differs in its last bit between the batches where it ends a full vector and those where
-// copies of it pad the vector, also with the batch's loop cut into fixed 8-lane vectors.
-// Seed 7 does not, and the frictionless law shows it for neither.
+// or a reaction lost or added twice, shows as a difference. So would a contact whose bits
+// depend on its place in a batch, which a split moves (contact_batch_test.cpp): with friction
+// that made seed 8 of this scene differ at step 0, until the tangential force became an
+// explicit fma.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -24,7 +22,7 @@ namespace {
 // `dimers` touching pairs of grains on a cubic lattice of spacing 8 R, each pair along a
 // random axis and (with friction) spinning at random; partners get unrelated indices, so that about
 // half of the pairs straddle the threads' split.
-System dimer_gas(const SceneSpec& s, int dimers) {
+System dimer_gas(const SceneSpec& s, int dimers, std::uint64_t seed) {
   const int side = static_cast<int>(std::ceil(std::cbrt(dimers)));
   const double a = 8 * s.radius;
   System sys;
@@ -36,7 +34,7 @@ System dimer_gas(const SceneSpec& s, int dimers) {
   sys.particles.set_masses(s.density);
   std::vector<std::uint32_t> slot(n);
   std::iota(slot.begin(), slot.end(), 0u);
-  std::mt19937_64 rng(7);
+  std::mt19937_64 rng(seed);
   std::shuffle(slot.begin(), slot.end(), rng);
   std::normal_distribution<double> gauss(0, 1);
   const double speed = 0.05 * s.radius / reference_time(s);  // drifts past the skin [m/s]
@@ -81,9 +79,10 @@ int most_contacts(const System& sys) {
 }
 
 template <class Law>
-void expect_threads_match_one(const SceneSpec& s, const Law& law, int threads) {
+void expect_threads_match_one(const SceneSpec& s, const Law& law, int threads,
+                              std::uint64_t seed = 7) {
   const double dt = 0.05 * reference_time(s), damping = 0.02 / reference_time(s);
-  System one = dimer_gas(s, 600), two = one;
+  System one = dimer_gas(s, 600, seed), two = one;
   VelocityVerlet<Law> serial(law, dt, damping, damping, 1);
   VelocityVerlet<Law> threaded(law, dt, damping, damping, threads);
   serial.evaluate(one);
@@ -125,7 +124,8 @@ void expect_threads_match_one(const SceneSpec& s, const Law& law, int threads) {
 // Spills carry torques with tangential forces and forces alone without (thread_buffers.hpp).
 TEST(ThreadedStep, MatchesOneThreadBitForBitWhenEveryGrainHasOneContact) {
   const SceneSpec s = test::glass(0.3);
-  expect_threads_match_one(s, make_hertz_mindlin<true>(s), 2);
+  for (std::uint64_t seed : {7, 8, 9})
+    expect_threads_match_one(s, make_hertz_mindlin<true>(s), 2, seed);
 }
 
 // Three threads: the middle one both sends and receives spills.
