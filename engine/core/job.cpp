@@ -143,6 +143,11 @@ ProtocolSpec parse_protocol(JsonFields f, const SceneSpec& scene, const std::str
                        "\"fire\" minimises an energy, which frictional (path-dependent) contacts "
                        "do not have; use \"damped_md\" or friction 0");
     p.relax.force_tolerance = r.number("force_tolerance", 1e-6, 0, 1, true, false);
+    p.relax.stop_on_creep = r.boolean("stop_on_creep", false);
+    if (p.relax.stop_on_creep && p.relax.method == "fire")
+      throw InputError(r.path("stop_on_creep"),
+                       "true watches damped MD's pressure over relax.window; FIRE stops on its "
+                       "own criteria, so use \"damped_md\" or leave stop_on_creep false");
     r.finish();
   } else {
     p.steps = f.integer("steps", std::nullopt, 0, 1'000'000'000'000);
@@ -252,7 +257,8 @@ nlohmann::json JobSpec::resolved() const {
                    {"pressure_floor", p.relax.pressure_floor},
                    {"kinetic_floor", p.relax.kinetic_floor},
                    {"method", p.relax.method},
-                   {"force_tolerance", p.relax.force_tolerance}};
+                   {"force_tolerance", p.relax.force_tolerance},
+                   {"stop_on_creep", p.relax.stop_on_creep}};
   } else {
     pr["steps"] = p.steps;
   }

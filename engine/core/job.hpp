@@ -38,6 +38,7 @@ struct RelaxSpec {
   long long max_steps = 1000000;     // then status not_converged
   double pressure_floor = 0;         // [Pa] below it the pressure counts as zero
   double kinetic_floor = 0;          // [J per particle] below it the packing is at rest
+  bool stop_on_creep = false;        // stop a hypostatic packing losing pressure (monitor)
 };
 
 struct StartSpec {

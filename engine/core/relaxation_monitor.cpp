@@ -20,7 +20,8 @@ double RelaxationMonitor::spread() const {
   return mean > 0 ? (*hi - *lo) / mean : std::numeric_limits<double>::infinity();
 }
 
-RelaxationMonitor::Verdict RelaxationMonitor::observe(double pressure, double kinetic_energy) {
+RelaxationMonitor::Verdict RelaxationMonitor::observe(double pressure, double kinetic_energy,
+                                                      const std::function<bool()>& hypostatic) {
   ++steps_;
   if (pressure < spec_.pressure_floor && kinetic_energy < kinetic_floor_total_)
     return Verdict::kUnjammed;
@@ -28,6 +29,14 @@ RelaxationMonitor::Verdict RelaxationMonitor::observe(double pressure, double ki
     samples_.push_back(pressure);
     if (samples_.size() > samples_per_window_) samples_.pop_front();
     if (pressure > spec_.pressure_floor && spread() <= spec_.tolerance) return Verdict::kJammed;
+    if (spec_.stop_on_creep && hypostatic) {
+      hypostatic_samples_ = hypostatic() ? hypostatic_samples_ + 1 : 0;
+      // Falling by more than the tolerance also keeps this apart from a pressure that held
+      // still, which the jammed test above has seen first.
+      if (hypostatic_samples_ >= samples_per_window_ &&
+          samples_.back() < samples_.front() * (1 - spec_.tolerance))
+        return Verdict::kCreep;
+    }
   }
   if (steps_ >= spec_.max_steps) return Verdict::kExhausted;
   return Verdict::kContinue;

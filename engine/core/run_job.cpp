@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "core/checkpoint.hpp"
 #include "core/errors.hpp"
@@ -73,18 +74,24 @@ double pressure_of(const ForceTally& t, double volume) {
 // grains that spun up during compression keep spinning in an unjammed packing, and with
 // rotation counted such packings ran to relax.max_steps (68% of the quickstart's steps). A
 // spinning grain whose centre is at rest cannot touch anything, so the answer is certain.
-template <class Advance, class Yielded>
+// `rigidity` counts the current packing's contacts (relax.stop_on_creep only).
+template <class Advance, class Yielded, class Rigidity>
 void relax_with_damped_md(System& sys, const Particles& p, const RelaxSpec& spec, StepReport& rep,
-                          Advance& advance, Yielded& yielded, RunOutcome& out) {
+                          Advance& advance, Yielded& yielded, Rigidity& rigidity, RunOutcome& out) {
   RelaxationMonitor monitor(spec, static_cast<long long>(p.size()));
+  measure::RigidityCount last_count;
+  const std::function<bool()> hypostatic = [&]() {
+    last_count = rigidity();
+    return !last_count.rigid();
+  };
   auto verdict = RelaxationMonitor::Verdict::kContinue;
-  if (!yielded())
-    verdict =
-        monitor.observe(pressure_of(rep.tally, sys.box.volume()), rep.kinetic);
+  auto observe = [&]() {
+    return monitor.observe(pressure_of(rep.tally, sys.box.volume()), rep.kinetic, hypostatic);
+  };
+  if (!yielded()) verdict = observe();
   while (verdict == RelaxationMonitor::Verdict::kContinue && !yielded()) {
     advance(0);
-    verdict =
-        monitor.observe(pressure_of(rep.tally, sys.box.volume()), rep.kinetic);
+    verdict = observe();
   }
   out.relax_steps = monitor.steps();
   out.pressure_spread = monitor.spread();
@@ -94,6 +101,14 @@ void relax_with_damped_md(System& sys, const Particles& p, const RelaxSpec& spec
     out.classification = "jammed";
   } else if (verdict == V::kUnjammed) {
     out.classification = "unjammed";
+  } else if (verdict == V::kCreep) {
+    out.classification = "unjammed";
+    out.message = "creep (relax.stop_on_creep): hypostatic over the whole window, now " +
+                  std::to_string(last_count.contacts) + " contacts between " +
+                  std::to_string(last_count.particles) + " non-rattlers where rigidity needs " +
+                  std::to_string(last_count.needed) + ", while the pressure fell from " +
+                  std::to_string(monitor.window_first()) + " to " +
+                  std::to_string(monitor.window_last()) + " Pa";
   } else {
     out.status = "not_converged";
     out.classification = pr > spec.pressure_floor ? "jammed" : "unjammed";
@@ -192,6 +207,8 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
       guard.check_time_step(stiffest_mode_omega(sys, law), sys.step);
     if (thermo.due(sys.step)) thermo.write(sys, rep, pressure_of(rep.tally, sys.box.volume()));
   };
+  const double friction = scene.frictional() ? scene.friction : 0.0;
+  auto rigidity = [&]() { return measure::count_rigidity(snapshot(sys, law, friction)); };
   try {
     guard.check_time_step(stiffest_mode_omega(sys, law), sys.step);
     if (proto.kind == "compress_relax") {
@@ -220,10 +237,10 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
         if (proto.relax.method == "fire") {
           relax_with_fire(sys, vv, proto.relax, 2 * mean_radius, advance_hook, out);
         } else {
-          relax_with_damped_md(sys, p, proto.relax, rep, advance, yielded, out);
+          relax_with_damped_md(sys, p, proto.relax, rep, advance, yielded, rigidity, out);
         }
       } else {
-        relax_with_damped_md(sys, p, proto.relax, rep, advance, yielded, out);
+        relax_with_damped_md(sys, p, proto.relax, rep, advance, yielded, rigidity, out);
       }
     } else {
       for (long long s = 0; s < proto.steps && !yielded(); ++s) advance(0);
@@ -254,7 +271,7 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
     if (thermo.last_written() != sys.step)
       thermo.write(sys, rep, out.pressure);  // the final state always has a row
     if (proto.checkpoint_end && out.status != "yielded") save("checkpoint-end.bin", out.phi);
-    out.packing = snapshot(sys, law, scene.frictional() ? scene.friction : 0.0);
+    out.packing = snapshot(sys, law, friction);
     classify_by_rigidity(out);
     out.extras.step = sys.step;
     out.extras.time = sys.time;

@@ -9,6 +9,7 @@ jamlab_add_test(engine_unit_tests LABEL unit
     job_parse_test.cpp
     lattice_stress_test.cpp
     neighbour_list_test.cpp
+    relaxation_monitor_test.cpp
     pair_kernel_oracle_test.cpp
     tangential_force_test.cpp
     threaded_step_test.cpp

@@ -79,6 +79,17 @@ TEST(JobParse, TypeAndKeyErrorsNameTheField) {
         j["protocol"]["relax"] = {{"method", "fire"}};
       },
       "protocol.relax.method", "frictional");
+  expect_refused(
+      [](auto& j) {
+        j["scene"]["friction"] = 0;
+        j["protocol"]["relax"] = {{"method", "fire"}, {"stop_on_creep", true}};
+      },
+      "protocol.relax.stop_on_creep", "damped_md");
+  expect_refused(
+      [](auto& j) {
+        j["protocol"]["relax"] = {{"stop_on_creep", "yes"}};
+      },
+      "protocol.relax.stop_on_creep", "yes");
   expect_refused([](auto& j) { j["scene"]["n"] = 100000000; }, "scene.n", "GB");
 }
 

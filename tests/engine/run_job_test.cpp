@@ -159,6 +159,33 @@ TEST(Relaxation, ClassifiesJammedAboveAndUnjammedBelowRandomClosePacking) {
   EXPECT_LT(lo.relax_steps, hi.relax_steps);  // stopped as soon as the answer was certain
 }
 
+// Droplets at phi = 0.625, below this history's phi_c: a hypostatic network creeping towards
+// zero pressure, which damped MD has not finished in 3e5 steps. relax.stop_on_creep gives the
+// same answer in a sixth of the steps. Above phi_c (0.635) it must change nothing: counting
+// the network reads the state and never writes it.
+TEST(Relaxation, StopOnCreepEndsAHypostaticPackingEarlyWithTheSameAnswer) {
+  test::TempDir dir;
+  auto job = [](double phi, bool creep) {
+    nlohmann::json j = droplet_job(128, phi);
+    j["protocol"]["relax"] = {{"window", 5000}, {"max_steps", 300000}, {"stop_on_creep", creep}};
+    return parse_job(j);
+  };
+  const RunOutcome plain = run_job(job(0.625, false), dir / "plain");
+  const RunOutcome creep = run_job(job(0.625, true), dir / "creep");
+  EXPECT_EQ(plain.classification, "unjammed");
+  EXPECT_EQ(creep.classification, "unjammed");
+  EXPECT_EQ(creep.status, "converged");
+  EXPECT_EQ(creep.message.rfind("creep", 0), 0u) << creep.message;
+  EXPECT_FALSE(creep.rigidity.rigid());
+  EXPECT_LT(creep.relax_steps * 4, plain.relax_steps);
+  EXPECT_GE(creep.relax_steps, 5000);  // a whole window at least
+  const RunOutcome jammed = run_job(job(0.635, true), dir / "jammed");
+  const RunOutcome reference = run_job(job(0.635, false), dir / "reference");
+  EXPECT_EQ(jammed.classification, "jammed");
+  EXPECT_EQ(jammed.relax_steps, reference.relax_steps);
+  EXPECT_EQ(jammed.pressure, reference.pressure);
+}
+
 }  // namespace
 }  // namespace jamlab
 

@@ -56,7 +56,8 @@ const std::vector<std::string>& known_keys() {
       "surface_tension", "damping", "rotational_damping", "seed", "phi", "rate", "steps",
       "phi_start", "start", "path", "dt_fraction", "dt", "skin", "log_every",
       "max_overlap_ratio", "checkpoint_phi", "checkpoint_end", "relax", "window", "tolerance",
-      "max_steps", "pressure_floor", "kinetic_floor", "forces", "linear_bins", "linear_max",
+      "max_steps", "pressure_floor", "kinetic_floor", "method", "force_tolerance",
+      "stop_on_creep", "forces", "linear_bins", "linear_max",
       "log_bins", "log_min", "log_max", "plasticity", "bins", "sliding_tolerance", "rdf", "rmax",
       "dr", "coordination", "rattler_removal", "stress", "per_particle"};
   return k;

@@ -1,0 +1,105 @@
+// RelaxationMonitor's verdicts on synthetic pressure histories, against the rules it states.
+#include "core/relaxation_monitor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace jamlab {
+namespace {
+
+// A window of 20 steps samples every step: 21 samples span it.
+RelaxSpec spec(bool stop_on_creep) {
+  RelaxSpec s;
+  s.window = 20;
+  s.tolerance = 1e-3;
+  s.max_steps = 1000;
+  s.pressure_floor = 1e-6;
+  s.kinetic_floor = 1e-20;
+  s.stop_on_creep = stop_on_creep;
+  return s;
+}
+
+// Feeds pressure p(step) with a large kinetic energy until a verdict; returns it and its step.
+template <class Pressure, class Hypostatic>
+std::pair<RelaxationMonitor::Verdict, long long> run(const RelaxSpec& s, Pressure p, Hypostatic h) {
+  RelaxationMonitor m(s, 1);
+  long long step = 0;
+  const std::function<bool()> hypostatic = [&]() { return h(step); };
+  for (;;) {
+    ++step;
+    const auto v = m.observe(p(step), 1.0, hypostatic);
+    if (v != RelaxationMonitor::Verdict::kContinue) return {v, step};
+  }
+}
+
+using V = RelaxationMonitor::Verdict;
+const auto falling = [](long long step) { return 100 * std::exp(-0.01 * step); };
+const auto always = [](long long) { return true; };
+
+TEST(RelaxationMonitor, CreepStopsAHypostaticPackingOnceAWholeWindowFailedTheCount) {
+  const auto [v, step] = run(spec(true), falling, always);
+  EXPECT_EQ(v, V::kCreep);
+  EXPECT_EQ(step, 21);
+}
+
+TEST(RelaxationMonitor, WithoutStopOnCreepTheSameHistoryRunsToItsEnd) {
+  int asked = 0;
+  const auto [v, step] = run(spec(false), falling, [&](long long) { return ++asked > 0; });
+  EXPECT_EQ(v, V::kExhausted);
+  EXPECT_EQ(step, 1000);
+  EXPECT_EQ(asked, 0);  // the network is not even counted
+}
+
+TEST(RelaxationMonitor, OneRigidSampleRestartsTheWindow) {
+  const auto [v, step] = run(spec(true), falling, [](long long s) { return s != 15; });
+  EXPECT_EQ(v, V::kCreep);
+  EXPECT_EQ(step, 15 + 21);
+}
+
+TEST(RelaxationMonitor, ARigidNetworkLosingPressureIsNotCreep) {
+  const auto [v, step] = run(spec(true), falling, [](long long) { return false; });
+  EXPECT_EQ(v, V::kExhausted);
+}
+
+TEST(RelaxationMonitor, AHypostaticNetworkWhosePressureHoldsIsLeftToTheJammedTest) {
+  // Jammed here; the worker's final Maxwell count then calls it creep (run_job.cpp).
+  const auto [v, step] = run(
+      spec(true), [](long long) { return 5.0; }, always);
+  EXPECT_EQ(v, V::kJammed);
+  EXPECT_EQ(step, 21);
+  // Rising, or falling by less than the tolerance over the window: not creep either.
+  EXPECT_EQ(run(
+                spec(true), [](long long s) { return 1.0 + 0.01 * s; }, always)
+                .first,
+            V::kExhausted);
+  EXPECT_EQ(run(
+                spec(true), [](long long s) { return 1.0 - 4e-5 * s; }, always)
+                .first,
+            V::kJammed);
+}
+
+TEST(RelaxationMonitor, CountsTheNetworkAtSampleStepsOnly) {
+  RelaxSpec s = spec(true);
+  s.window = 200;  // a sample every 10 steps
+  std::vector<long long> asked;
+  long long step = 0;
+  RelaxationMonitor m(s, 1);
+  const std::function<bool()> hypostatic = [&]() {
+    asked.push_back(step);
+    return false;
+  };
+  for (step = 1; step <= 55; ++step) m.observe(falling(step), 1.0, hypostatic);
+  EXPECT_EQ(asked, (std::vector<long long>{10, 20, 30, 40, 50}));
+}
+
+TEST(RelaxationMonitor, FloorsEndRelaxationAsUnjammedWhateverTheNetwork) {
+  RelaxationMonitor m(spec(true), 1);
+  const std::function<bool()> rigid = [] { return false; };
+  EXPECT_EQ(m.observe(1.0, 1.0, rigid), V::kContinue);
+  EXPECT_EQ(m.observe(1e-7, 1.0, rigid), V::kContinue);    // kinetic energy still above
+  EXPECT_EQ(m.observe(1e-7, 1e-21, rigid), V::kUnjammed);  // both under their floors
+}
+
+}  // namespace
+}  // namespace jamlab
