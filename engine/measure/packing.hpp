@@ -21,12 +21,12 @@ struct Contact {
 };
 
 struct Packing {
-  double box = 0;                // cubic periodic box edge L [m]
-  std::vector<Vec> position;     // particle centres in [0, L) [m]
-  std::vector<Vec> velocity;     // [m/s] (may be empty: kinetic stress is then skipped)
-  std::vector<double> radius;    // undeformed radii [m]
-  std::vector<double> mass;      // [kg] (may be empty together with velocity)
-  std::vector<Contact> contacts; // each touching pair once (overlap > 0)
+  double box = 0;                 // cubic periodic box edge L [m]
+  std::vector<Vec> position;      // particle centres in [0, L) [m]
+  std::vector<Vec> velocity;      // [m/s] (may be empty: kinetic stress is then skipped)
+  std::vector<double> radius;     // undeformed radii [m]
+  std::vector<double> mass;       // [kg] (may be empty together with velocity)
+  std::vector<Contact> contacts;  // each touching pair once (overlap > 0)
   // Friction coefficient of the scene: 0 frictionless, +infinity for mu = infinity.
   double friction = 0;
 

@@ -37,8 +37,7 @@ class BisectionController : public StageController {
   // trunk itself, a job starting from the trunk's checkpoint just below phi, or (no trunk
   // result yet, or its checkpoint file is gone) a job compressing from scratch.
   nlohmann::json trunk_spec(const Row& row) const;
-  nlohmann::json probe_spec(Store& store, const Row& row, double phi,
-                            nlohmann::json* branch) const;
+  nlohmann::json probe_spec(Store& store, const Row& row, double phi, nlohmann::json* branch) const;
   std::vector<Row> load(Store& store, std::int64_t stage_id, bool running_only);
 
   const StudyContext& ctx_;

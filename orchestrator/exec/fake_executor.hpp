@@ -12,11 +12,11 @@ namespace jamlab::orch {
 
 struct FakeOutcome {
   int exit_code = 0;
-  std::optional<nlohmann::json> result;  // written as result.json when the attempt ends
-  std::string raw_result;                // written verbatim instead (corrupt files)
+  std::optional<nlohmann::json> result;      // written as result.json when the attempt ends
+  std::string raw_result;                    // written verbatim instead (corrupt files)
   std::map<std::string, std::string> files;  // other files (checkpoints): name -> content
-  int ticks = 1;                         // wait() calls until it ends
-  bool never_ends = false;               // runs until the timeout kills it
+  int ticks = 1;                             // wait() calls until it ends
+  bool never_ends = false;                   // runs until the timeout kills it
 };
 
 class FakeExecutor : public Executor {

@@ -118,11 +118,32 @@ std::vector<Seed> seeds(const TempDir& dir) {
 }
 
 const std::vector<std::uint64_t>& extreme_words() {
-  static const std::vector<std::uint64_t> v = {
-      0, 1, 7, 8, 9, 49, 50, 51, 255, 1ull << 31, 1ull << 32, 1ull << 40, 1ull << 56,
-      1ull << 59, 1ull << 60, 1ull << 61, 1ull << 62, 1ull << 63, ~0ull, ~0ull - 8, ~0ull - 76,
-      0x0AAAAAAAAAAAAAABull /* 2^64/24 rounded up */, 0x2000000000000001ull,
-      0x7FF0000000000000ull /* +inf */, 0x7FF8000000000000ull /* nan */, 0xFFF0000000000000ull};
+  static const std::vector<std::uint64_t> v = {0,
+                                               1,
+                                               7,
+                                               8,
+                                               9,
+                                               49,
+                                               50,
+                                               51,
+                                               255,
+                                               1ull << 31,
+                                               1ull << 32,
+                                               1ull << 40,
+                                               1ull << 56,
+                                               1ull << 59,
+                                               1ull << 60,
+                                               1ull << 61,
+                                               1ull << 62,
+                                               1ull << 63,
+                                               ~0ull,
+                                               ~0ull - 8,
+                                               ~0ull - 76,
+                                               0x0AAAAAAAAAAAAAABull /* 2^64/24 rounded up */,
+                                               0x2000000000000001ull,
+                                               0x7FF0000000000000ull /* +inf */,
+                                               0x7FF8000000000000ull /* nan */,
+                                               0xFFF0000000000000ull};
   return v;
 }
 
@@ -132,9 +153,9 @@ std::string mutate_body(const std::string& body, const Seed& seed, Rng& rng) {
   switch (rng.below(4)) {
     case 0: {  // overwrite a header or spring-count word
       const std::size_t spring_count_at = body.size() - 8 - kSpringRecordBytes * seed.springs;
-      static const std::size_t fixed[] = {kOffVersion, kOffN,          kOffStep,
-                                          kOffTime,    kOffEdge,       kOffAnchorEdge,
-                                          kOffAnchorStep, kOffDt,      kOffJsonLen};
+      static const std::size_t fixed[] = {kOffVersion,    kOffN,    kOffStep,
+                                          kOffTime,       kOffEdge, kOffAnchorEdge,
+                                          kOffAnchorStep, kOffDt,   kOffJsonLen};
       const std::size_t at =
           rng.chance(0.2) ? spring_count_at : fixed[rng.below(sizeof fixed / sizeof fixed[0])];
       if (at == kOffVersion) {
@@ -166,8 +187,8 @@ void read_once(const std::string& path, const std::string& bytes, bool must_refu
     const System sys = read_checkpoint(path, &meta);
     ++t.accepted;
     if (must_refuse)
-      t.violation("accepted a corrupt checkpoint (" + how + "), " +
-                  std::to_string(bytes.size()) + " bytes");
+      t.violation("accepted a corrupt checkpoint (" + how + "), " + std::to_string(bytes.size()) +
+                  " bytes");
     if (sys.particles.pos.size() != sys.particles.radius.size() ||
         sys.particles.pos.size() != sys.particles.mass.size())
       t.violation("inconsistent array sizes after " + how);
@@ -189,14 +210,14 @@ std::string describe_edit(const std::string& a, const std::string& b) {
     if (a[i] != b[i]) {
       std::uint64_t w = 0;
       std::size_t at = i;
-      static const std::size_t words[] = {kOffN,        kOffStep,       kOffTime, kOffEdge,
+      static const std::size_t words[] = {kOffN,          kOffStep,       kOffTime, kOffEdge,
                                           kOffAnchorEdge, kOffAnchorStep, kOffDt,   kOffJsonLen};
       for (std::size_t o : words)
         if (i >= o && i < o + 8) at = o;
       if (at + 8 <= b.size()) std::memcpy(&w, b.data() + at, 8);
       char buf[96];
-      std::snprintf(buf, sizeof buf, "first change at offset %zu (word at %zu = 0x%016llx)", i,
-                    at, static_cast<unsigned long long>(w));
+      std::snprintf(buf, sizeof buf, "first change at offset %zu (word at %zu = 0x%016llx)", i, at,
+                    static_cast<unsigned long long>(w));
       return buf;
     }
   }
@@ -241,8 +262,8 @@ TEST(CheckpointFuzz, ResealedCorruptionIsRefusedOrReadNeverCrashes) {
   for (int k = 0; k < kResealedMutations; ++k) {
     const Seed& seed = rng.pick(all);
     const std::string body = seed.bytes.substr(0, seed.bytes.size() - 8);
-    std::string mutated = rng.chance(0.15) ? body.substr(0, rng.below(body.size()))
-                                           : mutate_body(body, seed, rng);
+    std::string mutated =
+        rng.chance(0.15) ? body.substr(0, rng.below(body.size())) : mutate_body(body, seed, rng);
     const std::string bytes = seal(mutated);
     read_once(path, bytes, false, t, seed.name + ", resealed: " + describe_edit(body, mutated));
   }
@@ -277,12 +298,11 @@ TEST(CheckpointFinding, WrappingCountsThrowRuntimeError) {
     std::size_t offset;
     std::uint64_t value;
   };
-  const Case cases[] = {
-      {"N = 2^61 (24 N wraps to 0)", kOffN, 1ull << 61},
-      {"job length = 2^64 - 77 (pos + length wraps to 0)", kOffJsonLen,
-       0ull - static_cast<std::uint64_t>(kOffJsonLen + 8)},
-      {"spring count = 2^62 (32 n wraps to 0)", body.size() - 8 - kSpringRecordBytes * springs,
-       1ull << 62}};
+  const Case cases[] = {{"N = 2^61 (24 N wraps to 0)", kOffN, 1ull << 61},
+                        {"job length = 2^64 - 77 (pos + length wraps to 0)", kOffJsonLen,
+                         0ull - static_cast<std::uint64_t>(kOffJsonLen + 8)},
+                        {"spring count = 2^62 (32 n wraps to 0)",
+                         body.size() - 8 - kSpringRecordBytes * springs, 1ull << 62}};
   for (const Case& c : cases) {
     SCOPED_TRACE(std::string(c.what) + " at offset " + std::to_string(c.offset));
     std::string b = body;

@@ -1,16 +1,15 @@
 #include "fuzz_util.hpp"
 
 #include <cxxabi.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <typeinfo>
-
-#include <unistd.h>
 #include <fstream>
-#include <algorithm>
 #include <sstream>
 #include <stdexcept>
+#include <typeinfo>
 
 namespace jamlab::fuzz {
 
@@ -21,15 +20,14 @@ TempDir::TempDir(const std::string& tag) {
   // wait on writeback (ext4 flushes a truncated-and-rewritten file on close), so prefer the
   // RAM-backed /dev/shm unless TMPDIR asks for a place.
   std::error_code ec;
-  const std::filesystem::path base =
-      !std::getenv("TMPDIR") && std::filesystem::is_directory("/dev/shm", ec) &&
-              access("/dev/shm", W_OK) == 0
-          ? std::filesystem::path("/dev/shm")
-          : std::filesystem::temp_directory_path();
+  const std::filesystem::path base = !std::getenv("TMPDIR") &&
+                                             std::filesystem::is_directory("/dev/shm", ec) &&
+                                             access("/dev/shm", W_OK) == 0
+                                         ? std::filesystem::path("/dev/shm")
+                                         : std::filesystem::temp_directory_path();
   for (int attempt = 0; attempt < 100; ++attempt) {
-    const auto p = base /
-                   ("jamlab-fuzz-" + tag + "-" + std::to_string(rd()) + "-" +
-                    std::to_string(counter++));
+    const auto p = base / ("jamlab-fuzz-" + tag + "-" + std::to_string(rd()) + "-" +
+                           std::to_string(counter++));
     if (std::filesystem::create_directory(p)) {
       path_ = p;
       return;
@@ -110,13 +108,43 @@ std::string mutate_bytes(const std::string& in, Rng& rng) {
 }
 
 const std::vector<std::string>& extreme_number_texts() {
-  static const std::vector<std::string> v = {
-      "nan", "-nan", "NaN", "inf", "-inf", "infinity", "Infinity", "1e999", "-1e999", "1e-999",
-      "0", "-0", "-0.0", "-1", "1e308", "-1e308", "4.9e-324", "1e-320",
-      "9223372036854775807", "9223372036854775808", "-9223372036854775808",
-      "18446744073709551615", "18446744073709551616", "99999999999999999999999999",
-      "2147483648", "4294967296", "1000000", "1e18", "0x10", "+1", "1,5", "", "1.", ".5",
-      "1e", "--1", "１"};
+  static const std::vector<std::string> v = {"nan",
+                                             "-nan",
+                                             "NaN",
+                                             "inf",
+                                             "-inf",
+                                             "infinity",
+                                             "Infinity",
+                                             "1e999",
+                                             "-1e999",
+                                             "1e-999",
+                                             "0",
+                                             "-0",
+                                             "-0.0",
+                                             "-1",
+                                             "1e308",
+                                             "-1e308",
+                                             "4.9e-324",
+                                             "1e-320",
+                                             "9223372036854775807",
+                                             "9223372036854775808",
+                                             "-9223372036854775808",
+                                             "18446744073709551615",
+                                             "18446744073709551616",
+                                             "99999999999999999999999999",
+                                             "2147483648",
+                                             "4294967296",
+                                             "1000000",
+                                             "1e18",
+                                             "0x10",
+                                             "+1",
+                                             "1,5",
+                                             "",
+                                             "1.",
+                                             ".5",
+                                             "1e",
+                                             "--1",
+                                             "１"};
   return v;
 }
 
@@ -177,8 +205,7 @@ std::string mutate_lines(const std::string& in, char separator, Rng& rng) {
       std::vector<std::pair<std::size_t, std::size_t>> tokens;  // begin, length
       std::size_t i = 0;
       auto is_sep = [&](char c) {
-        return separator == ' ' ? (c == ' ' || c == '\t' || c == '"' || c == '=')
-                                : c == separator;
+        return separator == ' ' ? (c == ' ' || c == '\t' || c == '"' || c == '=') : c == separator;
       };
       while (i < line.size()) {
         while (i < line.size() && is_sep(line[i])) ++i;

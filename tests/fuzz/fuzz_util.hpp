@@ -70,8 +70,8 @@ struct Tally {
   long executions = 0;
   long accepted = 0;
   long rejected = 0;
-  long skipped = 0;     // not executed on purpose (see where it is counted)
-  long violations = 0;  // invariant broken: the test fails
+  long skipped = 0;                   // not executed on purpose (see where it is counted)
+  long violations = 0;                // invariant broken: the test fails
   std::vector<std::string> examples;  // the first few violations, with their inputs
   std::map<std::string, long> kinds;  // violations by the start of their description
   // `kind` groups violations in the summary (default: the start of `what`).

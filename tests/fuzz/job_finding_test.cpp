@@ -34,8 +34,8 @@ std::string refusal_problem(F f) {
     const std::string what = e.what();
     if (e.field().empty()) return "InputError with an empty field: '" + printable(what) + "'";
     if (what.rfind(e.field() + ": ", 0) != 0)
-      return "what() '" + printable(what) + "' does not start with field '" +
-             printable(e.field()) + "'";
+      return "what() '" + printable(what) + "' does not start with field '" + printable(e.field()) +
+             "'";
     return "";
   } catch (const std::exception& e) {
     return "threw " + exception_text(e);
@@ -146,7 +146,8 @@ TEST(JobFinding, ResolvedStartPathIsIdempotentForRelativeBaseDir) {
 
 // Deep nesting: nlohmann parses it iteratively, but parse_job copies the job (spec.source =
 // job, its first statement) and describe() dumps values, both recursively: a 200000-deep
-// array overflows the stack (SIGSEGV) instead of being refused. Run in a child process so the crash does not take the suite down.
+// array overflows the stack (SIGSEGV) instead of being refused. Run in a child process so the crash
+// does not take the suite down.
 TEST(JobFinding, DeeplyNestedJobDoesNotCrash) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   const int depth = 200000;

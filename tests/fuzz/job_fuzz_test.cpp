@@ -8,10 +8,10 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -49,6 +49,8 @@ std::vector<json> corpus() {
   return jobs;
 }
 
+// The lists stay packed, not one entry a line.
+// clang-format off
 const std::vector<std::string>& known_keys() {
   static const std::vector<std::string> k = {
       "scene", "protocol", "measure", "material", "force_law", "n", "radius", "polydispersity",
@@ -81,6 +83,7 @@ const std::vector<json>& scalar_values() {
   }();
   return v;
 }
+// clang-format on
 
 json deep(int depth, bool objects) {
   json j = 1;
@@ -128,20 +131,29 @@ json perturb_number(const json& v, Rng& rng) {
                                   v.get<unsigned long long>(), 1ULL << 62))
                             : v.get<long long>();
     switch (rng.below(6)) {
-      case 0: return x + 1;
-      case 1: return x - 1;
-      case 2: return -x;
-      case 3: return x * 1000;
-      case 4: return 0;
-      default: return static_cast<double>(x) + 0.5;
+      case 0:
+        return x + 1;
+      case 1:
+        return x - 1;
+      case 2:
+        return -x;
+      case 3:
+        return x * 1000;
+      case 4:
+        return 0;
+      default:
+        return static_cast<double>(x) + 0.5;
     }
   }
   const double x = v.get<double>();
   static const double factors[] = {-1, 0.5, 2, 1e-10, 1e10, 1e300, 0};
   switch (rng.below(4)) {
-    case 0: return std::nextafter(x, std::numeric_limits<double>::infinity());
-    case 1: return std::nextafter(x, -std::numeric_limits<double>::infinity());
-    case 2: return x + 1;
+    case 0:
+      return std::nextafter(x, std::numeric_limits<double>::infinity());
+    case 1:
+      return std::nextafter(x, -std::numeric_limits<double>::infinity());
+    case 2:
+      return x + 1;
     default: {
       const double y = x * factors[rng.below(7)];
       return std::isfinite(y) ? y : 1e308;
@@ -151,10 +163,14 @@ json perturb_number(const json& v, Rng& rng) {
 
 std::string random_key(Rng& rng) {
   switch (rng.below(6)) {
-    case 0: return "";
-    case 1: return "\xe2\x98\x83";
-    case 2: return std::string(1000, 'k');
-    default: return rng.pick(known_keys());
+    case 0:
+      return "";
+    case 1:
+      return "\xe2\x98\x83";
+    case 2:
+      return std::string(1000, 'k');
+    default:
+      return rng.pick(known_keys());
   }
 }
 
@@ -180,13 +196,19 @@ void mutate_structure(json& root, Rng& rng, const std::string& start_file) {
         node.erase(key);
         std::string renamed;
         switch (rng.below(4)) {
-          case 0: renamed = key + "_"; break;
+          case 0:
+            renamed = key + "_";
+            break;
           case 1:
             renamed = key;
             std::transform(renamed.begin(), renamed.end(), renamed.begin(), ::toupper);
             break;
-          case 2: renamed = " " + key; break;
-          default: renamed = random_key(rng); break;
+          case 2:
+            renamed = " " + key;
+            break;
+          default:
+            renamed = random_key(rng);
+            break;
         }
         node[renamed] = value;
       }
@@ -204,8 +226,10 @@ void mutate_structure(json& root, Rng& rng, const std::string& start_file) {
       break;
     }
     case 6:  // nudge a number across its bound
-      if (node.is_number()) node = perturb_number(node, rng);
-      else node = interesting_value(rng);
+      if (node.is_number())
+        node = perturb_number(node, rng);
+      else
+        node = interesting_value(rng);
       break;
     case 7:  // wrap in an array or an object (arrays where objects are expected)
       node = rng.chance(0.5) ? json::array({node}) : json{{"kind", node}};
@@ -231,8 +255,10 @@ void mutate_structure(json& root, Rng& rng, const std::string& start_file) {
       break;
     case 9:  // duplicate or drop an array element
       if (node.is_array() && !node.empty()) {
-        if (rng.chance(0.5)) node.push_back(node[rng.below(node.size())]);
-        else node.erase(rng.below(node.size()));
+        if (rng.chance(0.5))
+          node.push_back(node[rng.below(node.size())]);
+        else
+          node.erase(rng.below(node.size()));
       } else if (node.is_object() && node.size() >= 2) {  // swap two values
         auto a = node.begin();
         auto b = node.begin();
@@ -245,10 +271,17 @@ void mutate_structure(json& root, Rng& rng, const std::string& start_file) {
       if (root.is_object() && root.contains("protocol") && root["protocol"].is_object()) {
         json st = {{"kind", rng.chance(0.5) ? "extxyz" : "checkpoint"}};
         switch (rng.below(4)) {
-          case 0: st["path"] = start_file; break;  // relative, exists in base dir
-          case 1: st["path"] = "missing.bin"; break;
-          case 2: st["path"] = ""; break;
-          default: break;
+          case 0:
+            st["path"] = start_file;
+            break;  // relative, exists in base dir
+          case 1:
+            st["path"] = "missing.bin";
+            break;
+          case 2:
+            st["path"] = "";
+            break;
+          default:
+            break;
         }
         root["protocol"]["start"] = st;
       }
@@ -291,8 +324,8 @@ struct JobTallies {
 void check_input_error(const InputError& e, Tally& t, const std::string& input, JobTallies& all) {
   const std::string what = e.what();
   if (what.empty() || e.field().empty() || what.rfind(e.field() + ": ", 0) != 0)
-    t.violation("InputError field='" + printable(e.field(), 100) + "' what='" + printable(what, 200) +
-                    "' on " + printable(input),
+    t.violation("InputError field='" + printable(e.field(), 100) + "' what='" +
+                    printable(what, 200) + "' on " + printable(input),
                 e.field().empty() ? "InputError with an empty field"
                                   : "InputError what() does not start with its field");
   if (!utf8_valid(what)) {
@@ -406,8 +439,8 @@ TEST(JobFuzz, StructuralMutationsKeepTheInvariant) {
   }
   all.job.print("parse_job structural");
   all.measure.print("parse_measure_settings");
-  std::printf("[fuzz] InputError messages that are not valid UTF-8: %ld %s\n",
-              all.message_not_utf8, all.message_not_utf8_example.c_str());
+  std::printf("[fuzz] InputError messages that are not valid UTF-8: %ld %s\n", all.message_not_utf8,
+              all.message_not_utf8_example.c_str());
   EXPECT_EQ(all.job.violations, 0);
   EXPECT_EQ(all.measure.violations, 0);
   EXPECT_GT(all.job.accepted, 100) << "the mutations should leave some jobs valid";
@@ -428,8 +461,10 @@ void emit(const json& j, std::string& out, int& counter, int target, Rng& rng) {
         if (!first) out += ',';
         first = false;
         out += json(it.key()).dump() + ':';
-        if (c == 1) out += dump_safe(interesting_value(rng));
-        else emit(it.value(), out, counter, target, rng);
+        if (c == 1)
+          out += dump_safe(interesting_value(rng));
+        else
+          emit(it.value(), out, counter, target, rng);
       }
     }
     out += '}';
@@ -448,17 +483,31 @@ void emit(const json& j, std::string& out, int& counter, int target, Rng& rng) {
 std::string replace_number_token(const std::string& s, Rng& rng) {
   std::vector<std::size_t> starts;
   for (std::size_t i = 0; i < s.size(); ++i)
-    if ((s[i] >= '0' && s[i] <= '9') && (i == 0 || !std::isalnum(static_cast<unsigned char>(s[i - 1]))))
+    if ((s[i] >= '0' && s[i] <= '9') &&
+        (i == 0 || !std::isalnum(static_cast<unsigned char>(s[i - 1]))))
       starts.push_back(i);
   if (starts.empty()) return s;
   std::size_t b = starts[rng.below(starts.size())];
   if (b > 0 && s[b - 1] == '-') --b;
   std::size_t e = b;
   while (e < s.size() && std::strchr("+-.eE0123456789", s[e])) ++e;
-  static const std::vector<std::string> json_numbers = {
-      "1e999", "-1e999", "1e-999", "NaN", "Infinity", "-Infinity", "18446744073709551616",
-      "-9223372036854775809", "99999999999999999999999999999", "1e18", "0.0000", "-0", "01",
-      "1.e5", "0x1F", "1e+308", "2e308"};
+  static const std::vector<std::string> json_numbers = {"1e999",
+                                                        "-1e999",
+                                                        "1e-999",
+                                                        "NaN",
+                                                        "Infinity",
+                                                        "-Infinity",
+                                                        "18446744073709551616",
+                                                        "-9223372036854775809",
+                                                        "99999999999999999999999999999",
+                                                        "1e18",
+                                                        "0.0000",
+                                                        "-0",
+                                                        "01",
+                                                        "1.e5",
+                                                        "0x1F",
+                                                        "1e+308",
+                                                        "2e308"};
   std::string out = s;
   out.replace(b, e - b,
               rng.chance(0.7) ? rng.pick(json_numbers) : rng.pick(extreme_number_texts()));
@@ -466,10 +515,28 @@ std::string replace_number_token(const std::string& s, Rng& rng) {
 }
 
 std::string insert_token(const std::string& s, Rng& rng) {
-  static const std::vector<std::string> tokens = {
-      "{", "}", "[", "]", ",", ":", "\"", "\\u0000", "\\ud800", "\\udc00\\ud800", "\xff",
-      "\xc3", "\xc3\xa9", "null", "true", "/*c*/", "//c\n", "\t", std::string(1, '\0'), "\"n\":1,",
-      "\"scene\":{},", "\xef\xbb\xbf"};
+  static const std::vector<std::string> tokens = {"{",
+                                                  "}",
+                                                  "[",
+                                                  "]",
+                                                  ",",
+                                                  ":",
+                                                  "\"",
+                                                  "\\u0000",
+                                                  "\\ud800",
+                                                  "\\udc00\\ud800",
+                                                  "\xff",
+                                                  "\xc3",
+                                                  "\xc3\xa9",
+                                                  "null",
+                                                  "true",
+                                                  "/*c*/",
+                                                  "//c\n",
+                                                  "\t",
+                                                  std::string(1, '\0'),
+                                                  "\"n\":1,",
+                                                  "\"scene\":{},",
+                                                  "\xef\xbb\xbf"};
   std::string out = s;
   const std::string& t = rng.pick(tokens);
   out.insert(rng.below(out.size() + 1), t);
@@ -499,9 +566,15 @@ TEST(JobFuzz, TextualMutationsKeepTheInvariant) {
     const int edits = 1 + static_cast<int>(rng.below(3));
     for (int e = 0; e < edits; ++e) {
       switch (rng.below(4)) {
-        case 0: text = replace_number_token(text, rng); break;
-        case 1: text = insert_token(text, rng); break;
-        default: text = mutate_bytes(text, rng); break;
+        case 0:
+          text = replace_number_token(text, rng);
+          break;
+        case 1:
+          text = insert_token(text, rng);
+          break;
+        default:
+          text = mutate_bytes(text, rng);
+          break;
       }
     }
     // Through nlohmann::json::parse first: a parse error is a valid rejection.
@@ -512,7 +585,8 @@ TEST(JobFuzz, TextualMutationsKeepTheInvariant) {
       ++parse_errors;
     } catch (const json::exception& e) {
       // nlohmann reports a number overflow (1e999) as out_of_range, not parse_error.
-      if (parse_other++ == 0) parse_other_example = exception_text(e) + " on " + printable(text, 200);
+      if (parse_other++ == 0)
+        parse_other_example = exception_text(e) + " on " + printable(text, 200);
     }
     // And the way the worker reads it: read_job_file must turn everything into InputError.
     write_file(job_path, text);
@@ -529,8 +603,9 @@ TEST(JobFuzz, TextualMutationsKeepTheInvariant) {
       file.violation("read_job_file threw a non-std exception on " + printable(text));
     }
   }
-  std::printf("[fuzz] json::parse on %d mutated texts: parse_error=%ld other json::exception=%ld %s\n",
-              kTextualMutations, parse_errors, parse_other, parse_other_example.c_str());
+  std::printf(
+      "[fuzz] json::parse on %d mutated texts: parse_error=%ld other json::exception=%ld %s\n",
+      kTextualMutations, parse_errors, parse_other, parse_other_example.c_str());
   all.job.print("parse_job textual");
   all.measure.print("parse_measure_settings textual");
   file.print("read_job_file textual");

@@ -34,8 +34,8 @@ Packing small_packing(ExtxyzExtras& extras) {
   p.box = 4e-3;
   p.friction = 0.3;
   for (int k = 0; k < 8; ++k) {
-    p.position.push_back({1e-3 + 2e-3 * (k & 1), 1e-3 + 2e-3 * ((k >> 1) & 1),
-                          1e-3 + 2e-3 * ((k >> 2) & 1)});
+    p.position.push_back(
+        {1e-3 + 2e-3 * (k & 1), 1e-3 + 2e-3 * ((k >> 1) & 1), 1e-3 + 2e-3 * ((k >> 2) & 1)});
     p.radius.push_back(1.0001e-3 + 1e-7 * k);
     p.mass.push_back(8.4e-6 + 1e-8 * k);
     p.velocity.push_back({1e-3 * k, -2e-3, 0.5e-3});
@@ -73,8 +73,8 @@ bool huge_declared_count(const std::string& text) {
 std::string mutate_text(const std::string& base, char separator, Rng& rng) {
   std::string s = base;
   const int edits = 1 + static_cast<int>(rng.below(3));
-  for (int e = 0; e < edits; ++e) s = rng.chance(0.5) ? mutate_lines(s, separator, rng)
-                                                      : mutate_bytes(s, rng);
+  for (int e = 0; e < edits; ++e)
+    s = rng.chance(0.5) ? mutate_lines(s, separator, rng) : mutate_bytes(s, rng);
   return s;
 }
 
@@ -107,8 +107,9 @@ TEST(PackingIoFuzz, ExtxyzMutationsKeepTheInvariant) {
         for (double c : x) sane = sane && std::isfinite(c);
       for (double r : f.packing.radius) sane = sane && std::isfinite(r) && r > 0;
       if (!sane) {
-        insane.violation("read_extxyz accepted a non-finite position or a radius <= 0 / non-finite: " +
-                    printable(text, 2000));
+        insane.violation(
+            "read_extxyz accepted a non-finite position or a radius <= 0 / non-finite: " +
+            printable(text, 2000));
       }
     } catch (const std::runtime_error& e) {
       ++t.rejected;

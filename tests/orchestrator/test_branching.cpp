@@ -18,20 +18,21 @@ using test::TempDir;
 namespace fs = std::filesystem;
 
 json study(bool branching, int probes_per_round = 1, bool verify_bracket = true) {
-  json s = {{"name", "branch"},
-            {"seed", 7},
-            {"base", {{"scene", {{"n", 64}, {"force_law", "emulsion_linear"}}},
-                      {"protocol", {{"rate", 0.01}}}}},
-            {"execution", {{"max_attempts", 2}, {"timeout_s", 100}}},
-            {"stages",
-             {{{"name", "phi_c"},
-               {"kind", "bisection"},
-               {"lo", 0.55},
-               {"hi", 0.70},
-               {"tolerance", 0.002},
-               {"max_probes", 14},
-               {"probes_per_round", probes_per_round},
-               {"verify_bracket", verify_bracket}}}}};
+  json s = {
+      {"name", "branch"},
+      {"seed", 7},
+      {"base",
+       {{"scene", {{"n", 64}, {"force_law", "emulsion_linear"}}}, {"protocol", {{"rate", 0.01}}}}},
+      {"execution", {{"max_attempts", 2}, {"timeout_s", 100}}},
+      {"stages",
+       {{{"name", "phi_c"},
+         {"kind", "bisection"},
+         {"lo", 0.55},
+         {"hi", 0.70},
+         {"tolerance", 0.002},
+         {"max_probes", 14},
+         {"probes_per_round", probes_per_round},
+         {"verify_bracket", verify_bracket}}}}};
   if (!branching) s["stages"][0]["branching"] = false;
   return s;
 }
@@ -103,7 +104,9 @@ struct BisectRun {
   }
 };
 
-double hi_of(const json& job) { return job["protocol"]["phi"].get<double>(); }
+double hi_of(const json& job) {
+  return job["protocol"]["phi"].get<double>();
+}
 
 TEST(Branching, LaterProbesStartFromTheTrunkCheckpointJustBelowTheirPhi) {
   BisectRun with(study(true));
