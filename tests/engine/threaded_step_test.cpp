@@ -13,6 +13,7 @@
 #include <numeric>
 #include <random>
 
+#include "core/contact_count.hpp"
 #include "core/integrator.hpp"
 #include "test_scenes.hpp"
 
@@ -66,16 +67,9 @@ void expect_same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b, co
 
 // The largest number of touching partners any grain has: the test means nothing past one.
 int most_contacts(const System& sys) {
-  const Particles& p = sys.particles;
-  std::vector<int> contacts(p.size(), 0);
-  for (std::size_t i = 0; i + 1 < sys.list.row_start.size(); ++i)
-    for (std::uint32_t k = sys.list.row_start[i]; k < sys.list.row_start[i + 1]; ++k) {
-      const std::uint32_t j = sys.list.neighbour[k];
-      const Vec3 d = sys.box.minimum_image(p.pos[i] - p.pos[j]);
-      const double touch = p.radius[i] + p.radius[j];
-      if (dot(d, d) < touch * touch) ++contacts[i], ++contacts[j];
-    }
-  return *std::max_element(contacts.begin(), contacts.end());
+  std::vector<int> per_particle;
+  count_contacts(sys, &per_particle);
+  return *std::max_element(per_particle.begin(), per_particle.end());
 }
 
 template <class Law>
