@@ -11,3 +11,9 @@ add_test(NAME plots_quickstart
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_plots.py
           --bin ${CMAKE_BINARY_DIR}/bin --source ${CMAKE_SOURCE_DIR})
 set_tests_properties(plots_quickstart PROPERTIES LABELS physics TIMEOUT 600)
+
+# FIRE against damped MD on the same packings (studies/relaxation-methods.json, about 30 s).
+add_test(NAME plots_relaxation_methods
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_methods.py
+          --bin ${CMAKE_BINARY_DIR}/bin --source ${CMAKE_SOURCE_DIR})
+set_tests_properties(plots_relaxation_methods PROPERTIES LABELS physics TIMEOUT 600)
