@@ -10,16 +10,14 @@ a fresh database, plot it, and check, from the database with the standard librar
     a factor 1.5 in pressure;
   - tools/plot wrote the relaxation_methods figure (PNG and SVG) and listed it.
 
-    check_methods.py --bin BUILD/bin --source SOURCE_DIR [--keep DIR]
+    check_methods.py --bin BUILD/bin --source SOURCE_DIR [--jobs K] [--keep DIR]
 """
-import argparse
 import json
 import os
 import sqlite3
 import sys
-import tempfile
 
-from check_plots import check_png, check_svg, run
+from plot_test_support import arguments, figure_problems, finish, plot, run_study
 
 METHOD = "protocol.relax.method"
 
@@ -75,43 +73,12 @@ def check_pairs(hs):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--bin", required=True, help="folder with jamlab and jamlab-worker")
-    ap.add_argument("--source", required=True, help="source tree (studies/, tools/)")
-    ap.add_argument("--keep", help="use this folder instead of a temporary one and keep it")
-    args = ap.parse_args()
-
-    work = args.keep or tempfile.mkdtemp(prefix="jamlab-methods-")
-    os.makedirs(work, exist_ok=True)
-    db_path = os.path.join(work, "methods.db")
-    if os.path.exists(db_path):
-        sys.exit(f"{db_path} exists already: the test needs a fresh database")
-    study = os.path.join(args.source, "studies", "relaxation-methods.json")
-    if run([os.path.join(args.bin, "jamlab"), "run", study, "--db", db_path]).returncode != 0:
-        sys.exit("jamlab run failed")
-    db = sqlite3.connect(db_path)
-    problems = check_pairs(histories(db))
-
+    args = arguments(__doc__.splitlines()[0])
+    work, db_path = run_study(args, "relaxation-methods", "jamlab-methods-")
+    problems = check_pairs(histories(sqlite3.connect(db_path)))
     out = os.path.join(work, "plots")
-    proc = run([os.path.join(args.source, "tools", "plot"), "--db", db_path, "--out", out])
-    if proc.returncode != 0:
-        sys.exit("tools/plot failed")
-    for ext, check in (("png", check_png), ("svg", check_svg)):
-        path = os.path.join(out, f"relaxation_methods.{ext}")
-        if not os.path.exists(path) or os.path.getsize(path) == 0:
-            problems.append(f"{path}: missing or empty")
-        elif (why := check(path)) is not None:
-            problems.append(f"{path}: {why}")
-        elif path not in proc.stdout:
-            problems.append(f"{path}: written but not listed by tools/plot")
-    if problems:
-        print("FAILED:\n  " + "\n  ".join(problems))
-        return 1
-    print("ok")
-    if not args.keep:
-        import shutil
-        shutil.rmtree(work, ignore_errors=True)
-    return 0
+    problems += figure_problems(out, "relaxation_methods", plot(args, db_path, out))
+    return finish(args, work, problems, "relaxation methods paired and plotted")
 
 
 if __name__ == "__main__":
