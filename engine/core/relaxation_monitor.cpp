@@ -29,7 +29,10 @@ RelaxationMonitor::Verdict RelaxationMonitor::observe(double pressure, double ki
     samples_.push_back(pressure);
     if (samples_.size() > samples_per_window_) samples_.pop_front();
     if (pressure > spec_.pressure_floor && spread() <= spec_.tolerance) return Verdict::kJammed;
-    if (spec_.stop_on_creep && hypostatic) {
+    // Not during the first window: a network still settling after the compression can fail
+    // the count while it finds its contacts (README, Speed: a frictionless Hertz probe at
+    // N = 512 that jams after 754,018 steps was stopped at 21,018 when this window counted).
+    if (spec_.stop_on_creep && hypostatic && steps_ > spec_.window) {
       hypostatic_samples_ = hypostatic() ? hypostatic_samples_ + 1 : 0;
       // Falling by more than the tolerance also keeps this apart from a pressure that held
       // still, which the jammed test above has seen first.

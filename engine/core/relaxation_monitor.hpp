@@ -3,11 +3,12 @@
 // unchanged over a window of steps), and stops early once the answer is certain: a packing
 // whose pressure and kinetic energy have both fallen under their floors is unjammed.
 // With relax.stop_on_creep it also stops, as unjammed, a packing whose contact network failed
-// Maxwell's count (measure/rigidity.hpp) at every sample of a whole window while the pressure
-// fell by more than the tolerance: a likely answer, not a certain one. Such a network has
-// floppy modes and cannot hold a pressure, so it must lose it or gain contacts; it is the rule
-// the worker already applies to a final packing whose pressure held still (run_job.cpp),
-// applied a window after the network first fails instead of when the pressure stops moving.
+// Maxwell's count (measure/rigidity.hpp) at every sample of a whole window, after the first
+// window of relaxation, while the pressure fell by more than the tolerance: a likely answer,
+// not a certain one. Such a network has floppy modes and cannot hold a pressure, so it must
+// lose it or gain contacts; it is the rule the worker already applies to a final packing whose
+// pressure held still (run_job.cpp), applied a window after the network first fails instead
+// of when the pressure stops moving.
 #include <deque>
 #include <functional>
 

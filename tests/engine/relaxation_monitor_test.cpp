@@ -38,9 +38,19 @@ const auto falling = [](long long step) { return 100 * std::exp(-0.01 * step); }
 const auto always = [](long long) { return true; };
 
 TEST(RelaxationMonitor, CreepStopsAHypostaticPackingOnceAWholeWindowFailedTheCount) {
+  // The first window is the settling after compression and is not counted: samples from step
+  // 21 on, the 21st of them at step 41.
   const auto [v, step] = run(spec(true), falling, always);
   EXPECT_EQ(v, V::kCreep);
-  EXPECT_EQ(step, 21);
+  EXPECT_EQ(step, 41);
+}
+
+TEST(RelaxationMonitor, ANetworkThatFailsTheCountOnlyWhileSettlingIsNotCreep) {
+  // Hypostatic at the 21 samples that span the first window, rigid after it: the case that
+  // made the first window not count (a frictionless Hertz packing at N = 512 stopped at the
+  // end of its first window, yet jammed later).
+  const auto [v, step] = run(spec(true), falling, [](long long s) { return s <= 21; });
+  EXPECT_EQ(v, V::kExhausted);
 }
 
 TEST(RelaxationMonitor, WithoutStopOnCreepTheSameHistoryRunsToItsEnd) {
@@ -52,9 +62,9 @@ TEST(RelaxationMonitor, WithoutStopOnCreepTheSameHistoryRunsToItsEnd) {
 }
 
 TEST(RelaxationMonitor, OneRigidSampleRestartsTheWindow) {
-  const auto [v, step] = run(spec(true), falling, [](long long s) { return s != 15; });
+  const auto [v, step] = run(spec(true), falling, [](long long s) { return s != 30; });
   EXPECT_EQ(v, V::kCreep);
-  EXPECT_EQ(step, 15 + 21);
+  EXPECT_EQ(step, 30 + 21);
 }
 
 TEST(RelaxationMonitor, ARigidNetworkLosingPressureIsNotCreep) {
@@ -79,7 +89,7 @@ TEST(RelaxationMonitor, AHypostaticNetworkWhosePressureHoldsIsLeftToTheJammedTes
             V::kJammed);
 }
 
-TEST(RelaxationMonitor, CountsTheNetworkAtSampleStepsOnly) {
+TEST(RelaxationMonitor, CountsTheNetworkAtSampleStepsAfterTheFirstWindowOnly) {
   RelaxSpec s = spec(true);
   s.window = 200;  // a sample every 10 steps
   std::vector<long long> asked;
@@ -89,8 +99,8 @@ TEST(RelaxationMonitor, CountsTheNetworkAtSampleStepsOnly) {
     asked.push_back(step);
     return false;
   };
-  for (step = 1; step <= 55; ++step) m.observe(falling(step), 1.0, hypostatic);
-  EXPECT_EQ(asked, (std::vector<long long>{10, 20, 30, 40, 50}));
+  for (step = 1; step <= 255; ++step) m.observe(falling(step), 1.0, hypostatic);
+  EXPECT_EQ(asked, (std::vector<long long>{210, 220, 230, 240, 250}));
 }
 
 TEST(RelaxationMonitor, FloorsEndRelaxationAsUnjammedWhateverTheNetwork) {

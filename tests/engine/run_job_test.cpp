@@ -178,7 +178,7 @@ TEST(Relaxation, StopOnCreepEndsAHypostaticPackingEarlyWithTheSameAnswer) {
   EXPECT_EQ(creep.message.rfind("creep", 0), 0u) << creep.message;
   EXPECT_FALSE(creep.rigidity.rigid());
   EXPECT_LT(creep.relax_steps * 4, plain.relax_steps);
-  EXPECT_GE(creep.relax_steps, 5000);  // a whole window at least
+  EXPECT_GE(creep.relax_steps, 10000);  // the settling window, then a whole window
   const RunOutcome jammed = run_job(job(0.635, true), dir / "jammed");
   const RunOutcome reference = run_job(job(0.635, false), dir / "reference");
   EXPECT_EQ(jammed.classification, "jammed");
