@@ -69,6 +69,13 @@ double pressure_of(const ForceTally& t, double volume) {
   return t.virial_trace / (3 * volume);
 }
 
+// "M' contacts between N' non-rattlers, a rigid packing needs at least K": the count that
+// both hypostatic verdicts (creep while relaxing, and the final one) give in their message.
+std::string rigidity_text(const measure::RigidityCount& c) {
+  return std::to_string(c.contacts) + " contacts between " + std::to_string(c.particles) +
+         " non-rattlers, a rigid packing needs at least " + std::to_string(c.needed);
+}
+
 // The paper's relaxation: damped MD at constant volume until RelaxationMonitor decides. The
 // monitor sees the translational kinetic energy only: the paper damps translation alone, so
 // grains that spun up during compression keep spinning in an unjammed packing, and with
@@ -104,9 +111,7 @@ void relax_with_damped_md(System& sys, const Particles& p, const RelaxSpec& spec
   } else if (verdict == V::kCreep) {
     out.classification = "unjammed";
     out.message = "creep (relax.stop_on_creep): hypostatic over the whole window, now " +
-                  std::to_string(last_count.contacts) + " contacts between " +
-                  std::to_string(last_count.particles) + " non-rattlers where rigidity needs " +
-                  std::to_string(last_count.needed) + ", while the pressure fell from " +
+                  rigidity_text(last_count) + ", while the pressure fell from " +
                   std::to_string(monitor.window_first()) + " to " +
                   std::to_string(monitor.window_last()) + " Pa";
   } else {
@@ -142,10 +147,7 @@ void classify_by_rigidity(RunOutcome& out) {
   if (out.classification != "jammed" || out.rigidity.rigid()) return;
   out.classification = "unjammed";
   if (!out.message.empty()) out.message += "; ";
-  out.message += "hypostatic: " + std::to_string(out.rigidity.contacts) + " contacts between " +
-                 std::to_string(out.rigidity.particles) +
-                 " non-rattlers, a rigid packing needs at least " +
-                 std::to_string(out.rigidity.needed) + ", so the remaining pressure " +
+  out.message += "hypostatic: " + rigidity_text(out.rigidity) + ", so the remaining pressure " +
                  std::to_string(out.pressure) + " Pa is creep, not jamming";
 }
 
