@@ -9,6 +9,7 @@ import json
 from dataclasses import dataclass
 
 from .common import history_colour, plt
+from .data import bracket_packings
 
 METHOD = "protocol.relax.method"
 DEFAULT_METHOD = "damped_md"  # the engine's default (README, protocol fields)
@@ -43,15 +44,6 @@ def relaxation_steps(db, history_id):
     return row[0] or 0
 
 
-def bracket(history):
-    """(lo, hi) of the bisection: highest unjammed and lowest jammed probe, or None."""
-    unjammed = [phi for phi, jammed, _ in history.probes if jammed == 0]
-    jammed = [phi for phi, jammed, _ in history.probes if jammed == 1]
-    if not unjammed or not jammed:
-        return None
-    return max(unjammed), min(jammed)
-
-
 def same_phi(a, b):
     """Packings of histories a and b at the same phi, jammed in both: [(pa, pb)]."""
     by_phi = {round(p.phi, 9): p for p in b.jammed()}
@@ -70,11 +62,11 @@ def plot_methods(out, db, histories):
         c = colour[pair.scene]
         points = []
         for method, h in sorted(pair.histories.items()):
-            b = bracket(h)
-            if b is None:
+            below, above = bracket_packings(h)
+            if below is None or above is None:
                 continue
             steps = relaxation_steps(db, h.id)
-            mid, half = 0.5 * (b[0] + b[1]), 0.5 * (b[1] - b[0])
+            mid, half = 0.5 * (below.phi + above.phi), 0.5 * (above.phi - below.phi)
             ax_c.errorbar([steps], [mid], yerr=[half], fmt=MARKERS.get(method, "^"), color=c,
                           ms=6, capsize=2)
             points.append((steps, mid))
