@@ -1,5 +1,6 @@
 add_library(jamlab_core STATIC
   checkpoint.cpp
+  compression_rate.cpp
   contact_count.cpp
   heartbeat.cpp
   initial_config.cpp

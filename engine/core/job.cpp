@@ -127,6 +127,10 @@ ProtocolSpec parse_protocol(JsonFields f, const SceneSpec& scene, const std::str
   if (p.kind == "compress_relax") {
     p.phi = f.number("phi", std::nullopt, 0, kPhiMax, true, true);
     p.rate = f.number("rate", std::nullopt, 0, kInf, true, true);
+    p.rate_unit = parse_rate_unit(
+        f.choice("rate_unit", rate_unit_name(RateUnit::kEdgeSpeed),
+                 {rate_unit_name(RateUnit::kEdgeSpeed), rate_unit_name(RateUnit::kStrainRate),
+                  rate_unit_name(RateUnit::kDimensionless)}));
     p.checkpoint_phi = f.number_list("checkpoint_phi", 0, kPhiMax, true, true);
     if (p.start.kind == "random" && p.phi <= p.phi_start)
       throw InputError(f.path("phi"), "target " + describe(f.raw("phi")) +
@@ -250,6 +254,7 @@ nlohmann::json JobSpec::resolved() const {
   if (p.kind == "compress_relax") {
     pr["phi"] = p.phi;
     pr["rate"] = p.rate;
+    pr["rate_unit"] = rate_unit_name(p.rate_unit);
     pr["checkpoint_phi"] = p.checkpoint_phi;
     pr["relax"] = {{"window", p.relax.window},
                    {"tolerance", p.relax.tolerance},

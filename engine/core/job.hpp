@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "core/compression_rate.hpp"
+
 namespace jamlab {
 
 enum class ForceLawKind { kHertzMindlin, kEmulsionNonlinear, kEmulsionLinear };
@@ -49,10 +51,11 @@ struct StartSpec {
 struct ProtocolSpec {
   std::string kind = "compress_relax";  // compress_relax | run
   double phi_start = 0.2;
-  double phi = 0;                      // target volume fraction (compress_relax)
-  double rate = 0;                     // gamma = -dL/dt [m/s]
-  long long steps = 0;                 // run: steps to integrate
-  double dt_fraction = 0.1;            // dt = dt_fraction * t_ref
+  double phi = 0;                             // target volume fraction (compress_relax)
+  double rate = 0;                            // compression rate, in rate_unit
+  RateUnit rate_unit = RateUnit::kEdgeSpeed;  // m/s (the default) | 1/s | dimensionless
+  long long steps = 0;                        // run: steps to integrate
+  double dt_fraction = 0.1;                   // dt = dt_fraction * t_ref
   double dt = 0;                       // explicit time step [s], overrides dt_fraction when > 0
   double skin = 0.1;                   // Verlet skin as a fraction of the mean diameter
   long long log_every = 1000;          // thermo.csv row every this many steps

@@ -168,13 +168,17 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
   sys.list.set_skin(proto.skin * 2 * mean_radius);
   const double solid = p.solid_volume();
   const std::string law_name = Law::kName;
+  const CompressionRate rate(proto.rate_unit, proto.rate, out.t_ref, scene.radius);
+  const double target_edge = proto.kind == "compress_relax" ? std::cbrt(solid / proto.phi) : 0;
+  out.rate = rate.at_edge(target_edge);
   spdlog::info(
       "{}: N = {}, phi = {:.6f}, dt = {:.4g} s = {:.4g} t_ref (t_ref = {:.4g} s); "
-      "omega dt = {:.3g} at xi = 0.01 R (Verlet limit 2, margin {:.1f}x); rate {:.4g} m/s = "
-      "{:.3g} (2R / t_ref)",
+      "omega dt = {:.3g} at xi = 0.01 R (Verlet limit 2, margin {:.1f}x); rate {:.4g} {} = "
+      "{:.4g} m/s = {:.4g} 1/s = {:.3g} (2R / t_ref) at the target edge",
       law_name, p.size(), sys.phi(), out.dt, out.dt / out.t_ref, out.t_ref,
       omega_dt(scene, out.dt, 0.01), 2 / omega_dt(scene, out.dt, 0.01), proto.rate,
-      proto.rate * out.t_ref / (2 * scene.radius));
+      rate_unit_name(proto.rate_unit), out.rate.edge_speed, out.rate.strain_rate,
+      out.rate.dimensionless);
   VelocityVerlet<Law> vv(law, out.dt, scene.damping, scene.rotational_damping, hooks.threads);
   StabilityGuard guard(proto.max_overlap_ratio, p.min_radius(), out.dt, law_name);
   const long long first_step = sys.step;
@@ -214,7 +218,6 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
   try {
     guard.check_time_step(stiffest_mode_omega(sys, law), sys.step);
     if (proto.kind == "compress_relax") {
-      const double target_edge = std::cbrt(solid / proto.phi);
       if (sys.box.edge < target_edge)
         throw InputError("protocol.phi", "target " + std::to_string(proto.phi) +
                                              " lies below the starting phi " +
@@ -226,7 +229,7 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
       while (sys.box.edge > target_edge) {
         if (yielded()) break;
         const long long k = sys.step + 1;
-        double e = sys.anchor_edge - proto.rate * out.dt * static_cast<double>(k - sys.anchor_step);
+        double e = rate.edge_at(sys.anchor_edge, sys.anchor_step, k, out.dt);
         if (e <= target_edge) e = target_edge;
         advance(e);
         ++out.compression_steps;

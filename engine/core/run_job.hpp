@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/compression_rate.hpp"
 #include "core/integrator.hpp"
 #include "core/job.hpp"
 #include "measure/packing.hpp"
@@ -29,6 +30,7 @@ struct RunOutcome {
   long long list_builds = 0;
   double wall_time = 0;      // [s]
   double dt = 0, t_ref = 0;  // time step and reference time [s]
+  RateReadings rate;         // the compression rate in all units, at the target box edge
   double time = 0;           // simulated time at the end [s]
   double phi = 0, edge = 0;  // final volume fraction and box edge [m]
   double pressure = 0;       // contact pressure at the end [Pa]

@@ -16,7 +16,7 @@ struct System {
   TangentialHistory history;  // empty in frictionless scenes
   long long step = 0;
   double time = 0;  // simulated time [s]
-  // The compression schedule is anchored, L(k) = anchor_edge - rate dt (k - anchor_step), so a
+  // The compression schedule is anchored at (anchor_edge, anchor_step) (CompressionRate), so a
   // run branched from a checkpoint follows exactly the boxes of an uninterrupted one.
   double anchor_edge = 0;  // [m]
   long long anchor_step = 0;

@@ -29,9 +29,13 @@ nlohmann::json result_json(const JobSpec& job, const RunOutcome& out,
   r["relax_steps"] = out.relax_steps;
   r["dt"] = out.dt;
   r["t_ref"] = out.t_ref;
-  // gamma t_ref / (2R): the compression rate in units of one box-edge displacement of a
-  // diameter per reference time; comparable across materials (README, Compression rate).
-  r["rate_dimensionless"] = job.protocol.rate * out.t_ref / (2 * job.scene.radius);
+  // The compression rate in every unit (docs/rate-unit.md), at the target box edge: a
+  // constant edge speed has a strain rate that grows as the box shrinks, and the reverse.
+  // rate_dimensionless, gamma t_ref / (2R), compares rates across materials.
+  r["rate_unit"] = rate_unit_name(job.protocol.rate_unit);
+  r["rate_edge_speed"] = out.rate.edge_speed;
+  r["rate_strain_rate"] = out.rate.strain_rate;
+  r["rate_dimensionless"] = out.rate.dimensionless;
   r["time"] = out.time;
   r["wall_time"] = out.wall_time;
   r["particle_steps_per_second"] =

@@ -1,6 +1,7 @@
 # Fast checks of single pieces against analytic values and brute-force oracles.
 jamlab_add_test(engine_unit_tests LABEL unit
   SOURCES
+    compression_rate_test.cpp
     conservation_test.cpp
     contact_batch_test.cpp
     fast_pow_test.cpp
