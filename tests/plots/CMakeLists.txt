@@ -17,3 +17,16 @@ add_test(NAME plots_relaxation_methods
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_methods.py
           --bin ${CMAKE_BINARY_DIR}/bin --source ${CMAKE_SOURCE_DIR})
 set_tests_properties(plots_relaxation_methods PROPERTIES LABELS physics TIMEOUT 600)
+
+# phi_c and Z_c across compression rate at N = 256 (studies/rate-sweep-ci.json, about a
+# minute on 2 cores): rate units, rate dependence, isostaticity at mu = infinity.
+add_test(NAME plots_rate_sweep
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_rate_sweep.py
+          --bin ${CMAKE_BINARY_DIR}/bin --source ${CMAKE_SOURCE_DIR})
+set_tests_properties(plots_rate_sweep PROPERTIES LABELS physics TIMEOUT 900)
+
+# tools/plot on files that are not study databases: one line naming the file.
+add_test(NAME plots_bad_database
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_plot_errors.py
+          --source ${CMAKE_SOURCE_DIR})
+set_tests_properties(plots_bad_database PROPERTIES LABELS unit TIMEOUT 120)

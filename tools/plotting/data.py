@@ -43,6 +43,10 @@ def connect(path):
         raise SystemExit(f"no such database: {path}")
     db = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
     db.row_factory = sqlite3.Row
+    try:
+        db.execute("SELECT 1 FROM v_table LIMIT 1").fetchall()
+    except sqlite3.DatabaseError as e:
+        raise SystemExit(f"{path}: not a jamlab study database ({e})")
     return db
 
 
