@@ -61,3 +61,4 @@ set_source_files_properties(logic/power_law_fit.cpp PROPERTIES COMPILE_OPTIONS -
 
 add_executable(jamlab cli/main.cpp)
 target_link_libraries(jamlab PRIVATE jamlab_orch)
+target_include_directories(jamlab PRIVATE ${CMAKE_BINARY_DIR}/generated)

@@ -26,7 +26,7 @@ struct RunArgs {
   } slurm;
 };
 
-// Exit codes of `jamlab run`.
+// Exit codes of `jamlab` (docs/orchestrator.md); a bad command line is kExitBadStudy too.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitError = 1;
 inline constexpr int kExitBadStudy = 2;
@@ -37,8 +37,12 @@ inline constexpr int kExitInterrupted = 130;
 int run_command(const RunArgs& args, const std::atomic<bool>& interrupt);
 int status_command(const std::filesystem::path& db);
 int report_command(const std::filesystem::path& db);
-int export_command(const std::filesystem::path& db, const std::string& table);
-int validate_command(const std::filesystem::path& study);
+// format: csv | json (an array of objects, NULL as null); out: a file, or stdout when empty.
+int export_command(const std::filesystem::path& db, const std::string& table,
+                   const std::string& format, const std::filesystem::path& out);
+// The study parser and the worker's check of every job the study starts with, as `run`.
+int validate_command(const std::filesystem::path& study,
+                     const std::optional<std::filesystem::path>& worker);
 
 // Where jamlab-worker is: --worker, $JAMLAB_WORKER, or beside this executable.
 std::filesystem::path find_worker(const std::optional<std::filesystem::path>& given);

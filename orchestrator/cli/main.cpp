@@ -9,6 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "db/db_error.hpp"
+#include "jamlab/version.hpp"
 
 namespace {
 
@@ -25,17 +26,29 @@ int main(int argc, char** argv) {
   using namespace jamlab::orch;
   CLI::App app{"jamlab: event-driven study orchestrator for jamming simulations"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("jamlab ") + jamlab::kVersion + " (" +
+                                        jamlab::kGitCommit + ", " + jamlab::kBuildType + ")");
+  // Global options may follow the subcommand too (`jamlab run --log-level debug ...`).
+  app.fallthrough();
   std::string level = "info";
   app.add_option("--log-level", level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 
   RunArgs run;
   int jobs = 0;
+  std::string worker, runs_dir;
   auto* run_cmd = app.add_subcommand("run", "run (or continue) a study");
   run_cmd->add_option("study", run.study, "study JSON file")->required()->check(CLI::ExistingFile);
   run_cmd->add_option("--db", run.db, "SQLite database file (created if missing)")->required();
   run_cmd->add_option("--jobs,-j", jobs, "workers at once (default: cores / threads per worker)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            int k = 0;
+            return CLI::detail::lexical_cast(v, k) && k >= 1
+                       ? std::string()
+                       : "'" + v + "': the number of workers at once must be 1 or more";
+          },
+          "INT>=1"));
   run_cmd->add_option("--executor", run.executor, "local, slurm or dry-run")
       ->check(CLI::IsMember({"local", "slurm", "dry-run"}));
   // Slurm: each overrides the study's execution.slurm (README, Running on Slurm).
@@ -60,7 +73,6 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 65535));
   run_cmd->add_option("--slurm-poll", run.slurm.poll_s, "seconds between Slurm queries")
       ->check(CLI::PositiveNumber);
-  std::string worker, runs_dir;
   run_cmd->add_option("--worker", worker, "path of jamlab-worker (default: beside jamlab)");
   run_cmd->add_option("--runs-dir", runs_dir, "attempt directories (default: DB-stem-runs/)");
   run_cmd->add_flag("--new-version", run.new_version,
@@ -71,16 +83,29 @@ int main(int argc, char** argv) {
   status_cmd->add_option("--db", db, "database")->required();
   auto* report_cmd = app.add_subcommand("report", "Table I-style results beside the paper's");
   report_cmd->add_option("--db", db, "database")->required();
-  auto* export_cmd = app.add_subcommand("export", "a table or view as CSV on stdout");
+  auto* export_cmd = app.add_subcommand("export", "a table or view as CSV or JSON");
   export_cmd->add_option("--db", db, "database")->required();
   export_cmd->add_option("--table", table, "table or view name")->required();
-  bool csv = true;
-  export_cmd->add_flag("--csv", csv, "CSV output (the only format)");
+  std::string format = "csv";
+  std::string out_file;
+  export_cmd->add_option("--format", format, "csv (default) or json")
+      ->check(CLI::IsMember({"csv", "json"}));
+  export_cmd->add_flag_callback(
+      "--csv", [&] { format = "csv"; }, "same as --format csv");
+  export_cmd->add_option("--out", out_file, "write to this file instead of stdout");
   std::string study_file;
-  auto* validate_cmd = app.add_subcommand("validate", "check a study file without running it");
+  auto* validate_cmd = app.add_subcommand(
+      "validate", "check a study file and every job it starts with, as run does");
   validate_cmd->add_option("study", study_file, "study JSON file")->required();
+  validate_cmd->add_option("--worker", worker, "path of jamlab-worker (default: beside jamlab)");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // Help and --version exit 0; every mistake on the command line exits 2, as a bad study.
+    const int rc = app.exit(e);
+    return rc == 0 ? kExitOk : kExitBadStudy;
+  }
   auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
   auto logger = std::make_shared<spdlog::logger>("jamlab", sink);
   spdlog::set_default_logger(logger);
@@ -99,8 +124,10 @@ int main(int argc, char** argv) {
     }
     if (*status_cmd) return status_command(db);
     if (*report_cmd) return report_command(db);
-    if (*export_cmd) return export_command(db, table);
-    if (*validate_cmd) return validate_command(study_file);
+    if (*export_cmd) return export_command(db, table, format, out_file);
+    if (*validate_cmd)
+      return validate_command(
+          study_file, worker.empty() ? std::nullopt : std::optional<std::filesystem::path>(worker));
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return kExitError;

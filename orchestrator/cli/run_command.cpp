@@ -27,21 +27,63 @@ std::filesystem::path find_worker(const std::optional<std::filesystem::path>& gi
   return (ec ? std::filesystem::path(".") : self.parent_path()) / "jamlab-worker";
 }
 
-int validate_command(const std::filesystem::path& file) {
+namespace {
+
+// The worker's checks of every job the study starts with, in a scratch directory that is
+// removed afterwards: for commands that promise to record nothing.
+std::vector<std::string> preflight_in_scratch(const Study& study,
+                                              const std::filesystem::path& worker) {
+  char scratch_template[] = "/tmp/jamlab-validate-XXXXXX";
+  const char* scratch = ::mkdtemp(scratch_template);
+  if (!scratch) return {"cannot make a scratch directory in /tmp"};
+  std::vector<std::string> problems;
   try {
-    Study s = load_study(file);
-    std::size_t n = 0;
-    for (const auto& st : s.stages) n += st.combinations.size();
-    std::cout << file.string() << ": ok (study '" << s.name << "', " << s.stages.size()
-              << " stages, " << n << " grid points/histories)\n";
-    return kExitOk;
+    problems = preflight_jobs(study, worker, scratch);
+  } catch (const std::exception& e) {
+    problems.push_back(e.what());
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(scratch, ec);
+  return problems;
+}
+
+}  // namespace
+
+int validate_command(const std::filesystem::path& file,
+                     const std::optional<std::filesystem::path>& worker_path) {
+  Study s;
+  try {
+    s = load_study(file);
   } catch (const StudyError& e) {
     std::cerr << e.what() << "\n";
     return kExitBadStudy;
   }
+  // The same worker checks as `run`, so that a study validate passes is one run accepts.
+  const auto worker = find_worker(worker_path);
+  if (::access(worker.c_str(), X_OK) != 0) {
+    std::cerr << "worker " << worker.string()
+              << " is not an executable file (build target jamlab-worker, or pass --worker)\n";
+    return kExitError;
+  }
+  std::vector<std::string> problems = preflight_in_scratch(s, worker);
+  if (!problems.empty()) {
+    for (const auto& p : problems) std::cerr << file.string() << ": " << p << "\n";
+    return kExitBadStudy;
+  }
+  std::size_t n = 0;
+  for (const auto& st : s.stages) n += st.combinations.size();
+  std::cout << file.string() << ": ok (study '" << s.name << "', " << s.stages.size() << " stages, "
+            << n << " grid points/histories)\n";
+  return kExitOk;
 }
 
 int run_command(const RunArgs& a, const std::atomic<bool>& interrupt) {
+  // The runs directory sits beside the database and would otherwise create a mistyped path.
+  const auto db_dir = a.db.parent_path();
+  if (!db_dir.empty() && !std::filesystem::is_directory(db_dir)) {
+    spdlog::error("--db: {}: the directory {} does not exist", a.db.string(), db_dir.string());
+    return kExitError;
+  }
   Study study;
   try {
     study = load_study(a.study);
@@ -133,6 +175,14 @@ int run_command(const RunArgs& a, const std::atomic<bool>& interrupt) {
     if (o.poll_s) so.poll_s = *o.poll_s;
     exec = std::make_unique<SlurmExecutor>(so, std::make_unique<ProcessRunner>());
   } else if (a.executor == "dry-run") {
+    // A dry run promises what `run` would do, so it refuses what `run` refuses.
+    if (::access(worker.c_str(), X_OK) == 0) {
+      auto problems = preflight_in_scratch(study, worker);
+      if (!problems.empty()) {
+        for (const auto& p : problems) spdlog::error("{}: {}", a.study.string(), p);
+        return kExitBadStudy;
+      }
+    }
     exec = std::make_unique<DryRunExecutor>(worker, std::cout);
   } else {
     spdlog::error("--executor: '{}': unknown (local, slurm or dry-run)", a.executor);

@@ -16,10 +16,18 @@ Db::Db(const std::filesystem::path& file) : file_(file) {
   }
   sqlite3_extended_result_codes(db_, 1);
   sqlite3_busy_timeout(db_, 30000);
-  exec("PRAGMA journal_mode = WAL");
-  // FULL: a committed transaction survives a power cut too, not only a killed process.
-  exec("PRAGMA synchronous = FULL");
-  exec("PRAGMA foreign_keys = ON");
+  try {
+    exec("PRAGMA journal_mode = WAL");
+    // FULL: a committed transaction survives a power cut too, not only a killed process.
+    exec("PRAGMA synchronous = FULL");
+    exec("PRAGMA foreign_keys = ON");
+  } catch (const DbError& e) {
+    // SQLite's "file is not a database" says nothing of which file.
+    std::string msg = sqlite3_errmsg(db_);
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw DbError(fmt::format("{}: {}", file.string(), msg));
+  }
 }
 
 Db::~Db() {
@@ -88,6 +96,9 @@ void Statement::reset() {
 
 bool Statement::is_null(int col) const {
   return sqlite3_column_type(stmt_, col) == SQLITE_NULL;
+}
+int Statement::type(int col) const {
+  return sqlite3_column_type(stmt_, col);
 }
 std::int64_t Statement::int64(int col) const {
   return sqlite3_column_int64(stmt_, col);

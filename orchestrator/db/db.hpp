@@ -61,6 +61,7 @@ class Statement {
   void reset();
 
   bool is_null(int col) const;
+  int type(int col) const;  // SQLITE_NULL, SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB
   std::int64_t int64(int col) const;
   double real(int col) const;
   std::string text(int col) const;

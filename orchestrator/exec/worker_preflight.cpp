@@ -52,16 +52,21 @@ std::vector<std::string> preflight_jobs(const Study& study, const std::filesyste
     if (stage.kind == "scaling") continue;  // its jobs are bisection jobs at other phis
     for (std::size_t i = 0; i < stage.combinations.size() && checked < limit; ++i, ++checked) {
       HistorySpec h = make_history(study, stage.combinations[i]);
-      double phi = stage.kind == "bisection" ? stage.bisection.lo : h.phi.value_or(0);
-      auto job = (stage.kind == "bisection" || h.phi) ? job_at_phi(h.spec, phi) : h.spec;
-      auto file = scratch / fmt::format("preflight-{}.json", checked);
-      write_file_atomically(file, job.dump(2));
-      auto [rc, msg] = validate(worker, file, scratch / "preflight.err");
-      if (rc != 0)
+      // A bisection's jobs lie between lo and hi; both ends are checked (phi above 0.74).
+      std::vector<std::optional<double>> phis = {h.phi};
+      if (stage.kind == "bisection") phis = {stage.bisection.lo, stage.bisection.hi};
+      for (const auto& phi : phis) {
+        auto job = phi ? job_at_phi(h.spec, *phi) : h.spec;
+        auto file = scratch / fmt::format("preflight-{}.json", checked);
+        write_file_atomically(file, job.dump(2));
+        auto [rc, msg] = validate(worker, file, scratch / "preflight.err");
+        std::filesystem::remove(file);
+        if (rc == 0) continue;
         problems.push_back(
             fmt::format("stages[{}] ({}), combination {} {}: rejected by the worker: {}",
                         stage.index, stage.name, i, stage.combinations[i].dump(), msg));
-      std::filesystem::remove(file);
+        break;  // one message per combination
+      }
     }
   }
   std::error_code ec;

@@ -1,0 +1,143 @@
+// The command line as docs/orchestrator.md describes it: exit codes, global options after the
+// subcommand, --version, export formats, and refusals that name what is wrong.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "support/child_process.hpp"
+#include "test_support.hpp"
+
+namespace jamlab::orch {
+namespace {
+
+using ::jamlab::test::run;
+using test::slurp;
+using test::TempDir;
+namespace fs = std::filesystem;
+
+std::string jamlab() {
+  return (test::bin_dir() / "jamlab").string();
+}
+
+std::string quickstart() {
+  return (test::source_dir() / "studies/quickstart.json").string();
+}
+
+TEST(Cli, CommandLineMistakesExitTwoWithTheirMessage) {
+  TempDir dir;
+  struct Case {
+    std::vector<std::string> args;
+    std::string says;
+  };
+  for (const Case& c :
+       {Case{{jamlab()}, "subcommand is required"},
+        Case{{jamlab(), "run", (dir / "missing.json").string(), "--db", (dir / "a.db").string()},
+             "missing.json"},
+        Case{{jamlab(), "status", "--db", "x.db", "--bogus"}, "--bogus"},
+        Case{{jamlab(), "run", quickstart(), "--db", (dir / "a.db").string(), "--jobs", "0"},
+             "'0': the number of workers at once must be 1 or more"}}) {
+    EXPECT_EQ(run(c.args, dir / "log"), 2) << c.args.back();
+    const std::string log = slurp(dir / "log");
+    EXPECT_NE(log.find(c.says), std::string::npos) << log;
+    EXPECT_LT(log.size(), 400u) << log;  // one readable message, not a 309-digit range
+  }
+  EXPECT_FALSE(fs::exists(dir / "a.db"));
+}
+
+TEST(Cli, VersionAndLogLevelAfterTheSubcommand) {
+  TempDir dir;
+  EXPECT_EQ(run({jamlab(), "--version"}, dir / "v"), 0);
+  EXPECT_EQ(slurp(dir / "v").rfind("jamlab ", 0), 0u) << slurp(dir / "v");
+  // --log-level is global; given after `validate` it must be accepted, and `off` silences it.
+  EXPECT_EQ(run({jamlab(), "validate", quickstart(), "--log-level", "off"}, dir / "l"), 0)
+      << slurp(dir / "l");
+  EXPECT_EQ(run({jamlab(), "validate", quickstart(), "--log-level", "loud"}, dir / "l2"), 2);
+}
+
+TEST(Cli, DatabaseInAMissingDirectoryIsRefusedAndNothingIsCreated) {
+  TempDir dir;
+  const fs::path db = dir / "no" / "such" / "q.db";
+  EXPECT_EQ(run({jamlab(), "run", quickstart(), "--db", db.string()}, dir / "log"), 1);
+  const std::string log = slurp(dir / "log");
+  EXPECT_NE(log.find((dir / "no" / "such").string() + " does not exist"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(dir / "no"));
+}
+
+TEST(Cli, AFileThatIsNotADatabaseIsNamed) {
+  TempDir dir;
+  std::ofstream(dir / "notes.db") << "these are my notes, not a database\n";
+  for (const char* cmd : {"status", "report"}) {
+    EXPECT_EQ(run({jamlab(), cmd, "--db", (dir / "notes.db").string()}, dir / "log"), 1);
+    const std::string log = slurp(dir / "log");
+    EXPECT_NE(log.find("notes.db: file is not a database"), std::string::npos) << log;
+  }
+}
+
+TEST(Cli, ExportWritesCsvOrJsonToAFile) {
+  TempDir dir;
+  const std::string db = (dir / "q.db").string();
+  ASSERT_EQ(run({jamlab(), "run", quickstart(), "--db", db, "--executor", "dry-run"}, dir / "d"), 0)
+      << slurp(dir / "d");
+  // A dry run records nothing but the schema: its migrations are the rows to export.
+  ASSERT_EQ(run({jamlab(), "export", "--db", db, "--table", "schema_migrations", "--format", "json",
+                 "--out", (dir / "s.json").string()},
+                dir / "e"),
+            0)
+      << slurp(dir / "e");
+  const auto rows = nlohmann::ordered_json::parse(slurp(dir / "s.json"));
+  ASSERT_TRUE(rows.is_array());
+  ASSERT_GE(rows.size(), 4u);
+  EXPECT_EQ(rows[0]["version"], 1);
+  EXPECT_EQ(rows[0]["name"], "001_initial.sql");
+  EXPECT_EQ(rows[0].begin().key(), "version");  // columns keep the table's order
+  ASSERT_EQ(run({jamlab(), "export", "--db", db, "--table", "schema_migrations", "--out",
+                 (dir / "s.csv").string()},
+                dir / "e2"),
+            0);
+  EXPECT_EQ(slurp(dir / "s.csv").rfind("version,name,", 0), 0u) << slurp(dir / "s.csv");
+  EXPECT_EQ(
+      run({jamlab(), "export", "--db", db, "--table", "studies", "--format", "xml"}, dir / "e3"),
+      2);
+}
+
+// `validate` and the dry run refuse what `run` refuses: the worker's checks of each job.
+TEST(Cli, ValidateAndDryRunRunTheWorkersChecks) {
+  TempDir dir;
+  auto study = nlohmann::json::parse(slurp(quickstart()));
+  struct Case {
+    std::string what;
+    std::function<void(nlohmann::json&)> edit;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {"misspelled base key", [](nlohmann::json& s) { s["base"]["scene"]["nn"] = 128; }, "nn"},
+      {"n as a string", [](nlohmann::json& s) { s["base"]["scene"]["n"] = "128"; }, "scene.n"},
+      {"misspelled case key",
+       [](nlohmann::json& s) { s["stages"][0]["cases"][0]["scene.materal"] = "glass_beads"; },
+       "scene.materal"},
+      {"bisection above the densest packing", [](nlohmann::json& s) { s["stages"][0]["hi"] = 0.8; },
+       "protocol.phi"},
+      {"negative rate in a case",
+       [](nlohmann::json& s) { s["stages"][0]["cases"][0]["protocol.rate"] = -1; },
+       "protocol.rate"},
+  };
+  for (const Case& c : cases) {
+    nlohmann::json s = study;
+    c.edit(s);
+    const fs::path file = dir / "s.json";
+    std::ofstream(file) << s.dump(2);
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{jamlab(), "validate", file.string()},
+          std::vector<std::string>{jamlab(), "run", file.string(), "--db", (dir / "d.db").string(),
+                                   "--executor", "dry-run"}}) {
+      EXPECT_EQ(run(args, dir / "log"), 2) << c.what << ": " << args[1];
+      const std::string log = slurp(dir / "log");
+      EXPECT_NE(log.find(c.says), std::string::npos) << c.what << ": " << log;
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir / "d-runs"));  // a dry run records nothing
+}
+
+}  // namespace
+}  // namespace jamlab::orch
