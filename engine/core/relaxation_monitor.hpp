@@ -31,6 +31,7 @@ class RelaxationMonitor {
   long long steps() const { return steps_; }
   // Relative spread (max - min) / mean of the pressure over the last window (inf until full).
   double spread() const;
+  bool window_filled() const { return samples_.size() >= samples_per_window_; }
   // The window's first and last pressure samples [Pa] (0 until the first sample).
   double window_first() const { return samples_.empty() ? 0 : samples_.front(); }
   double window_last() const { return samples_.empty() ? 0 : samples_.back(); }

@@ -85,7 +85,11 @@ std::string rigidity_text(const measure::RigidityCount& c) {
 template <class Advance, class Yielded, class Rigidity>
 void relax_with_damped_md(System& sys, const Particles& p, const RelaxSpec& spec, StepReport& rep,
                           Advance& advance, Yielded& yielded, Rigidity& rigidity, RunOutcome& out) {
-  RelaxationMonitor monitor(spec, static_cast<long long>(p.size()));
+  // The monitor counts observations, and the first is the compressed state before any
+  // relaxation step: max_steps relaxation steps are max_steps + 1 observations.
+  RelaxSpec counted = spec;
+  counted.max_steps = spec.max_steps + 1;
+  RelaxationMonitor monitor(counted, static_cast<long long>(p.size()));
   measure::RigidityCount last_count;
   const std::function<bool()> hypostatic = [&]() {
     last_count = rigidity();
@@ -100,7 +104,7 @@ void relax_with_damped_md(System& sys, const Particles& p, const RelaxSpec& spec
     advance(0);
     verdict = observe();
   }
-  out.relax_steps = monitor.steps();
+  out.relax_steps = std::max(0LL, monitor.steps() - 1);
   out.pressure_spread = monitor.spread();
   const double pr = pressure_of(rep.tally, sys.box.volume());
   using V = RelaxationMonitor::Verdict;
@@ -119,7 +123,12 @@ void relax_with_damped_md(System& sys, const Particles& p, const RelaxSpec& spec
     out.classification = pr > spec.pressure_floor ? "jammed" : "unjammed";
     out.message =
         "pressure still changing after relax.max_steps = " + std::to_string(spec.max_steps) +
-        " steps (spread " + std::to_string(out.pressure_spread) + " over the window)";
+        " steps (" +
+        (monitor.window_filled()
+             ? "spread " + std::to_string(out.pressure_spread) + " over the window"
+             : "the window of relax.window = " + std::to_string(spec.window) +
+                   " steps never filled") +
+        ")";
   }
 }
 
@@ -230,7 +239,9 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
         if (yielded()) break;
         const long long k = sys.step + 1;
         double e = rate.edge_at(sys.anchor_edge, sys.anchor_step, k, out.dt);
-        if (e <= target_edge) e = target_edge;
+        // Within rounding of the target is the target: otherwise a schedule that lands on it
+        // exactly can leave the box a few ulps large and take one more, clamped, step.
+        if (e <= target_edge * (1 + 1e-12)) e = target_edge;
         advance(e);
         ++out.compression_steps;
         while (next_mark < marks.size() && sys.phi() >= marks[next_mark]) {

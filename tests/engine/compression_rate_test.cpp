@@ -112,3 +112,25 @@ TEST(CompressionRate, JobRefusesAnUnknownUnitNamingTheField) {
 
 }  // namespace
 }  // namespace jamlab
+
+namespace jamlab {
+namespace {
+
+// A speed chosen so that the schedule lands on the target edge at step K, up to rounding:
+// the compression takes K steps, not K + 1 with a clamped last one.
+TEST(CompressionRate, AScheduleThatLandsOnTheTargetTakesExactlyItsSteps) {
+  test::TempDir dir;
+  const JobSpec probe = parse_job(grains("m/s", 1));
+  const double dt = time_step(probe.scene, probe.protocol);
+  const double solid = 200 * 4.0 / 3.0 * M_PI * std::pow(probe.scene.radius, 3);
+  const double l0 = std::cbrt(solid / 0.2), lt = std::cbrt(solid / 0.45);
+  for (long long k : {997LL, 1000LL, 1001LL, 1024LL, 1331LL}) {
+    const double speed = (l0 - lt) / (dt * static_cast<double>(k));
+    const RunOutcome out = run_job(parse_job(grains("m/s", speed)), dir / std::to_string(k));
+    ASSERT_NE(out.status, "unstable") << out.message;
+    EXPECT_EQ(out.compression_steps, k) << "speed " << speed;
+  }
+}
+
+}  // namespace
+}  // namespace jamlab

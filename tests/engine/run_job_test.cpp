@@ -194,6 +194,28 @@ namespace {
 
 // Two threads: the same bits on every run; against one thread only the summation order
 // differs, so the packings agree closely but not bit for bit.
+// relax.max_steps = N runs N relaxation steps, and the counts add up: every step of the run
+// is a compression step or a relaxation step.
+TEST(Relaxation, MaxStepsIsTheNumberOfRelaxationStepsAndCountsAddUp) {
+  test::TempDir dir;
+  for (long long max_steps : {1LL, 50LL, 777LL}) {
+    nlohmann::json j = grain_job(300, 0.62, 0.3);
+    j["protocol"]["relax"] = {{"window", 100000}, {"max_steps", max_steps}};
+    const RunOutcome out = run_job(parse_job(j), dir / std::to_string(max_steps));
+    ASSERT_EQ(out.status, "not_converged") << out.message;
+    EXPECT_EQ(out.relax_steps, max_steps);
+    EXPECT_EQ(out.compression_steps + out.relax_steps, out.steps);
+    // A window longer than the run never fills: the message says so instead of "spread inf".
+    EXPECT_NE(out.message.find("the window of relax.window = 100000 steps never filled"),
+              std::string::npos)
+        << out.message;
+    EXPECT_EQ(out.message.find("inf"), std::string::npos) << out.message;
+  }
+  nlohmann::json j = grain_job(300, 0.62, 0.3);
+  const RunOutcome out = run_job(parse_job(j), dir / "converged");
+  EXPECT_EQ(out.compression_steps + out.relax_steps, out.steps) << out.message;
+}
+
 TEST(Threads, DeterministicForAGivenCountAndCloseAcrossCounts) {
   test::TempDir dir;
   const nlohmann::json j = grain_job(1000, 0.63, 0.3);
