@@ -98,7 +98,14 @@ void random_start(const SceneSpec& s, double phi, System& sys) {
 }
 
 void extxyz_start(const SceneSpec& s, const std::string& path, System& sys) {
-  const measure::ExtxyzFile file = measure::read_extxyz(path);
+  measure::ExtxyzFile file;
+  try {
+    file = measure::read_extxyz(path);
+  } catch (const measure::FileFormatError& e) {
+    throw InputError("protocol.start.path", e.what());  // "file:line: problem"
+  } catch (const std::runtime_error& e) {
+    throw InputError("protocol.start.path", e.what());  // cannot open
+  }
   const measure::Packing& pk = file.packing;
   const measure::ExtxyzExtras& extras = file.extras;
   if (static_cast<long long>(pk.size()) != s.n)

@@ -21,6 +21,7 @@
 #include "core/stability_guard.hpp"
 #include "core/stiffest_mode.hpp"
 #include "core/thermo_log.hpp"
+#include "core/touching_pairs.hpp"
 
 namespace jamlab {
 
@@ -54,6 +55,51 @@ System initial_system(const JobSpec& job, double dt) {
   }
   return sys;
 }
+
+// A start read from a file must be a state the model can integrate: no overlap beyond
+// protocol.max_overlap_ratio (the force law's validity), checked before any force is computed
+// so that it is the user's file, not the run, that is reported.
+void check_start_overlaps(const JobSpec& job, const System& sys) {
+  if (job.protocol.start.kind == "random") return;
+  // On a copy of positions and box: the run's own neighbour list (and the springs a
+  // checkpoint hands to its first build) must not be touched before the run starts.
+  System probe;
+  probe.particles = sys.particles;
+  probe.box = sys.box;
+  const Particles& p = probe.particles;
+  double mean_radius = 0;
+  for (double r : p.radius) mean_radius += r;
+  mean_radius /= static_cast<double>(std::max<std::size_t>(1, p.size()));
+  probe.list.set_skin(job.protocol.skin * 2 * mean_radius);
+  probe.list.build(p, probe.box);
+  double worst = 0;
+  std::size_t wi = 0, wj = 0;
+  for_each_touching_pair(probe, [&](const TouchingPair& t) {
+    const double ratio = t.overlap / std::min(p.radius[t.i], p.radius[t.j]);
+    if (ratio > worst) worst = ratio, wi = t.i, wj = t.j;
+  });
+  if (worst <= job.protocol.max_overlap_ratio) return;
+  // extxyz: particle i is on line i + 3 (count, comment, then one line per particle).
+  const std::string where =
+      job.protocol.start.kind == "extxyz"
+          ? " (lines " + std::to_string(wi + 3) + " and " + std::to_string(wj + 3) + ")"
+          : "";
+  throw InputError("protocol.start.path",
+                   "\"" + job.protocol.start.path + "\": particles " + std::to_string(wi) +
+                       " and " + std::to_string(wj) + where + " overlap by xi/R = " +
+                       std::to_string(worst) + ", beyond protocol.max_overlap_ratio = " +
+                       std::to_string(job.protocol.max_overlap_ratio));
+}
+
+}  // namespace
+
+void check_start(const JobSpec& job) {
+  if (job.protocol.start.kind == "random") return;
+  System sys = initial_system(job, time_step(job.scene, job.protocol));
+  check_start_overlaps(job, sys);
+}
+
+namespace {
 
 // The stiffest-mode bound costs about one force evaluation; overlaps change slowly enough
 // that every 100 steps catches a bad time step long before results are written.
@@ -170,6 +216,7 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
   out.dt = time_step(scene, proto);
   out.t_ref = reference_time(scene);
   System sys = initial_system(job, out.dt);
+  check_start_overlaps(job, sys);
   Particles& p = sys.particles;
   double mean_radius = 0;
   for (double r : p.radius) mean_radius += r;
@@ -194,7 +241,13 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
   StepReport rep;
   if (!sys.forces_valid) {
     rep.tally = vv.evaluate(sys);
-    guard.check(rep, sys.step);
+    try {
+      guard.check(rep, sys.step);
+    } catch (const UnstableError& e) {
+      // Before the first step only the start can be at fault: a random start never overlaps.
+      throw InputError("protocol.start.path", "the start state \"" + proto.start.path +
+                                                  "\" is outside the model: " + e.what());
+    }
   } else {
     vv.prepare(sys);  // forces come from the checkpoint: recomputing would advance springs
     rep = observe_state(sys, law);

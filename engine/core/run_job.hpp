@@ -53,4 +53,9 @@ struct RunHooks {
 
 RunOutcome run_job(const JobSpec& job, const std::string& out_dir, const RunHooks& hooks = {});
 
+// Reads a start file (extxyz or checkpoint) and checks it as run_job would before the first
+// step: every value finite, the particle count, no overlap beyond protocol.max_overlap_ratio.
+// Throws InputError naming the file, line and field. A random start has nothing to read.
+void check_start(const JobSpec& job);
+
 }  // namespace jamlab

@@ -1,5 +1,6 @@
 #include "measure/line_reader.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "measure/number_text.hpp"
@@ -49,6 +50,12 @@ double need_double(const LineReader& reader, std::string_view text, const std::s
   const auto value = parse_double(text);
   if (!value) reader.fail(what + ": '" + std::string(text) + "' is not a number");
   return *value;
+}
+
+double need_finite(const LineReader& reader, std::string_view text, const std::string& what) {
+  const double value = need_double(reader, text, what);
+  if (!std::isfinite(value)) reader.fail(what + ": '" + std::string(text) + "' is not finite");
+  return value;
 }
 
 std::int64_t need_int(const LineReader& reader, std::string_view text, const std::string& what) {

@@ -31,6 +31,8 @@ std::vector<std::string_view> split_whitespace(std::string_view text);
 
 // The whole field as a number, else reader.fail("<what>: '<text>' is not a number").
 double need_double(const LineReader& reader, std::string_view text, const std::string& what);
+// A finite number, else reader.fail("<what>: '<text>' is not finite").
+double need_finite(const LineReader& reader, std::string_view text, const std::string& what);
 std::int64_t need_int(const LineReader& reader, std::string_view text, const std::string& what);
 
 }  // namespace jamlab::measure

@@ -183,7 +183,7 @@ ExtxyzFile read_extxyz(const std::string& path) {
   p.box = parse_cubic_lattice(reader, need_key(reader, pairs, "Lattice"));
   const auto columns = parse_properties(reader, need_key(reader, pairs, "Properties"));
   if (need_key(reader, pairs, "pbc") != "T T T") reader.fail("pbc must be \"T T T\"");
-  file.extras.time = need_double(reader, need_key(reader, pairs, "Time"), "Time");
+  file.extras.time = need_finite(reader, need_key(reader, pairs, "Time"), "Time");
   file.extras.step = need_int(reader, need_key(reader, pairs, "step"), "step");
   p.friction = need_double(reader, need_key(reader, pairs, "friction"), "friction");
   if (!(p.friction >= 0))
@@ -218,9 +218,11 @@ ExtxyzFile read_extxyz(const std::string& path) {
                   std::to_string(fields.size()));
     }
     std::size_t f = 0;
+    // A start file feeds the integrator: NaN or inf anywhere would only surface later as a
+    // confusing "unstable" run.
     auto vec = [&](const std::string& what) {
       Vec v;
-      for (double& x : v) x = need_double(reader, fields[f++], what);
+      for (double& x : v) x = need_finite(reader, fields[f++], what);
       return v;
     };
     for (const Column& c : columns) {
@@ -240,7 +242,7 @@ ExtxyzFile read_extxyz(const std::string& path) {
         if (!(p.radius[i] > 0) || !std::isfinite(p.radius[i]))
           reader.fail("radius of particle " + std::to_string(i) + " must be finite and > 0");
       } else if (c.name == "mass") {
-        p.mass[i] = need_double(reader, fields[f++], "mass");
+        p.mass[i] = need_finite(reader, fields[f++], "mass");
       } else if (c.name == "velo") {
         p.velocity[i] = vec("velo");
       } else if (c.name == "omega") {
@@ -298,7 +300,7 @@ void read_contacts_csv(const std::string& path, Packing& packing) {
     static const char* names[] = {"branch_x", "branch_y", "branch_z", "overlap", "fn_x",
                                   "fn_y",     "fn_z",     "ft_x",     "ft_y",    "ft_z"};
     double v[10];
-    for (int k = 0; k < 10; ++k) v[k] = need_double(reader, fields[2 + k], names[k]);
+    for (int k = 0; k < 10; ++k) v[k] = need_finite(reader, fields[2 + k], names[k]);
     c.branch = {v[0], v[1], v[2]};
     c.overlap = v[3];
     c.fn = {v[4], v[5], v[6]};

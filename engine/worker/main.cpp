@@ -153,6 +153,7 @@ int main(int argc, char** argv) {
     if (*validate) {
       const jamlab::JobSpec job = jamlab::read_job_file(job_path);
       jamlab::measure::parse_measure_settings(job.measure);
+      jamlab::check_start(job);  // the start file, read and checked as run would
       std::cout << job.resolved().dump(2) << "\n";
       return jamlab::kExitOk;
     }
