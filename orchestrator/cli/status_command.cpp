@@ -6,7 +6,9 @@
 
 #include "cli/commands.hpp"
 #include "cli/open_database.hpp"
+#include "exec/local_executor.hpp"
 #include "sched/progress.hpp"
+#include "sched/scheduler.hpp"
 #include "util/clock.hpp"
 
 namespace jamlab::orch {
@@ -84,9 +86,22 @@ int status_command(const std::filesystem::path& file) {
   int slots = 1;
   if (sess.step()) {
     slots = static_cast<int>(sess.int64(3));
-    double age = now_seconds() - parse_iso(sess.text(2));
-    std::cout << fmt::format("orchestrator: pid {} on {}, heartbeat {} ago ({} slots)\n",
-                             sess.int64(0), sess.text(1), format_duration(age), slots);
+    const std::int64_t pid = sess.int64(0);
+    const std::string host = sess.text(1);
+    const double age = now_seconds() - parse_iso(sess.text(2));
+    // The scheduler's own test of a live session (Scheduler::session_alive): on this host the
+    // pid must still be a jamlab; elsewhere the heartbeat (every 5 s) must be recent.
+    const bool here = host == host_name();
+    const bool alive = here ? process_alive(pid, "jamlab") : age < kStaleSessionS;
+    std::string state = "";
+    if (!alive)
+      state = here ? fmt::format(": DEAD, pid {} is gone and its session was never closed", pid)
+                   : fmt::format(": STALE, no heartbeat for over {:.0f} s", kStaleSessionS);
+    std::cout << fmt::format("orchestrator: pid {} on {}, heartbeat {} ago ({} slots){}\n", pid,
+                             host, format_duration(age), slots, state);
+    if (!alive)
+      std::cout << "  jobs shown as running are not running; the next `jamlab run` on this "
+                   "database resolves them and continues\n";
   } else {
     std::cout << "orchestrator: none running\n";
   }

@@ -20,6 +20,9 @@
 
 namespace jamlab::orch {
 
+// A session on another host whose heartbeat is older than this [s] is taken as dead.
+inline constexpr double kStaleSessionS = 60;
+
 struct SchedulerOptions {
   int slots = 1;                   // workers at once (--jobs)
   std::filesystem::path runs_dir;  // attempt directories live below
@@ -28,7 +31,7 @@ struct SchedulerOptions {
   std::string host;     // this session's identity; tests override them
   std::int64_t pid = 0;
   double heartbeat_s = 5;
-  double stale_after_s = 60;  // a session on another host with an older heartbeat is dead
+  double stale_after_s = kStaleSessionS;  // another host's session with an older beat is dead
   std::chrono::milliseconds poll{100};
   std::optional<int> crash_after;  // tests: stop dead after N handled attempts
   const std::atomic<bool>* interrupt = nullptr;

@@ -5,8 +5,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "db/db.hpp"
 #include "support/child_process.hpp"
 #include "test_support.hpp"
+#include "util/clock.hpp"
 
 namespace jamlab::orch {
 namespace {
@@ -137,6 +139,38 @@ TEST(Cli, ValidateAndDryRunRunTheWorkersChecks) {
     }
   }
   EXPECT_FALSE(fs::exists(dir / "d-runs"));  // a dry run records nothing
+}
+
+// A session left open by a jamlab that died: status must not show it as alive.
+TEST(Cli, StatusTellsADeadOrStaleOrchestratorFromALiveOne) {
+  TempDir dir;
+  const std::string db = (dir / "q.db").string();
+  ASSERT_EQ(run({jamlab(), "run", quickstart(), "--db", db, "--executor", "dry-run"}, dir / "d"),
+            0);
+  auto open_session = [&](const std::string& host, std::int64_t pid, const std::string& beat) {
+    Db d(db);
+    d.exec("DELETE FROM sessions");
+    Statement q(d,
+                "INSERT INTO sessions (host, pid, command, executor, slots, started_at,"
+                " heartbeat_at) VALUES (?, ?, 'jamlab run', 'local', 2, ?, ?)");
+    q.bind(1, host).bind(2, pid).bind(3, beat).bind(4, beat);
+    q.run();
+  };
+  // This host, a pid that cannot exist (above Linux's pid_max), beating just now.
+  open_session(host_name(), 999999999, now_iso());
+  ASSERT_EQ(run({jamlab(), "status", "--db", db}, dir / "s1"), 0);
+  EXPECT_NE(slurp(dir / "s1").find("DEAD, pid 999999999 is gone"), std::string::npos)
+      << slurp(dir / "s1");
+  // Another host, last heartbeat long ago.
+  open_session("elsewhere.example", 4242, "2026-01-01T00:00:00.000Z");
+  ASSERT_EQ(run({jamlab(), "status", "--db", db}, dir / "s2"), 0);
+  EXPECT_NE(slurp(dir / "s2").find("STALE, no heartbeat for over 60 s"), std::string::npos)
+      << slurp(dir / "s2");
+  // Another host beating just now is alive.
+  open_session("elsewhere.example", 4242, now_iso());
+  ASSERT_EQ(run({jamlab(), "status", "--db", db}, dir / "s3"), 0);
+  EXPECT_EQ(slurp(dir / "s3").find("DEAD"), std::string::npos) << slurp(dir / "s3");
+  EXPECT_EQ(slurp(dir / "s3").find("STALE"), std::string::npos) << slurp(dir / "s3");
 }
 
 }  // namespace
