@@ -16,6 +16,7 @@ struct RunArgs {
   std::optional<std::filesystem::path> worker;
   std::optional<std::filesystem::path> runs_dir;
   bool new_version = false;
+  double progress_every_s = 30;  // progress lines without a terminal [s]
   std::string command_line;
   // --executor slurm: set options override the study's execution.slurm.
   struct SlurmOverrides {

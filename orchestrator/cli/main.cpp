@@ -1,4 +1,5 @@
 // jamlab: the study orchestrator (run, status, report, export, validate).
+#include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -33,6 +34,8 @@ int main(int argc, char** argv) {
   std::string level = "info";
   app.add_option("--log-level", level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  std::string log_file;
+  app.add_option("--log-file", log_file, "also append the log to this file");
 
   RunArgs run;
   int jobs = 0;
@@ -75,6 +78,10 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   run_cmd->add_option("--worker", worker, "path of jamlab-worker (default: beside jamlab)");
   run_cmd->add_option("--runs-dir", runs_dir, "attempt directories (default: DB-stem-runs/)");
+  run_cmd
+      ->add_option("--progress-every", run.progress_every_s,
+                   "seconds between progress lines when stderr is not a terminal (0: none)")
+      ->check(CLI::NonNegativeNumber);
   run_cmd->add_flag("--new-version", run.new_version,
                     "accept a changed study as a new version instead of refusing it");
 
@@ -106,8 +113,16 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? kExitOk : kExitBadStudy;
   }
-  auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
-  auto logger = std::make_shared<spdlog::logger>("jamlab", sink);
+  std::vector<spdlog::sink_ptr> sinks = {std::make_shared<spdlog::sinks::stderr_color_sink_mt>()};
+  if (!log_file.empty()) {
+    try {
+      sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>(log_file));
+    } catch (const spdlog::spdlog_ex& e) {
+      std::cerr << "--log-file: " << log_file << ": " << e.what() << "\n";
+      return kExitBadStudy;
+    }
+  }
+  auto logger = std::make_shared<spdlog::logger>("jamlab", sinks.begin(), sinks.end());
   spdlog::set_default_logger(logger);
   spdlog::set_level(spdlog::level::from_str(level));
   spdlog::set_pattern("%H:%M:%S %^%l%$ %v");

@@ -108,6 +108,7 @@ int run_command(const RunArgs& a, const std::atomic<bool>& interrupt) {
   if (opt.runs_dir.is_relative()) opt.runs_dir = std::filesystem::absolute(opt.runs_dir);
   Progress progress(::isatty(2) && spdlog::get_level() <= spdlog::level::info);
   opt.progress = &progress;
+  opt.progress_every_s = a.progress_every_s;
 
   std::unique_ptr<Executor> exec;
   if (a.executor == "local") {

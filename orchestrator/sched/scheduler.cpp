@@ -72,15 +72,32 @@ void Scheduler::finish_attempt(std::int64_t attempt_id, std::int64_t job_id, con
     store_.job_requeue(job_id, true, v.reason);
   }
 
-  Statement q(db_, "SELECT hash, spec, attempts, state FROM jobs WHERE id=?");
+  log_attempt_end(job_id, attempt_id, v);
+}
+
+namespace {
+
+// A measured value for the log: "-" where the database holds NULL, never "nan".
+std::string shown(const std::optional<double>& x, const char* format) {
+  return x ? fmt::format(fmt::runtime(format), *x) : std::string("-");
+}
+
+}  // namespace
+
+void Scheduler::log_attempt_end(std::int64_t job_id, std::int64_t attempt_id, const Verdict& v) {
+  Statement q(db_,
+              "SELECT j.hash, j.spec, j.attempts, j.state,"
+              " (SELECT h.id || ' ' || h.label FROM job_uses u JOIN histories h"
+              "  ON h.id = u.history_id WHERE u.job_id = j.id ORDER BY u.rowid LIMIT 1)"
+              " FROM jobs j WHERE j.id=?");
   q.bind(1, job_id);
   q.step();
   auto spec = nlohmann::json::parse(q.text(1));
   std::string what;
   if (auto r = store_.result(job_id); r && v.job_done)
-    what = fmt::format("{} {} phi={:.6f} P={:.4g} Z={:.3f}", r->status,
-                       r->classification.value_or("-"), r->phi.value_or(NAN),
-                       r->pressure.value_or(NAN), r->z.value_or(NAN));
+    what =
+        fmt::format("{} {} phi={} P={} Z={}", r->status, r->classification.value_or("-"),
+                    shown(r->phi, "{:.6f}"), shown(r->pressure, "{:.4g}"), shown(r->z, "{:.3f}"));
   else
     what = fmt::format("{} ({})", v.reason, v.message);
   auto target = get_dotted(spec, "protocol.phi");
@@ -88,8 +105,11 @@ void Scheduler::finish_attempt(std::int64_t attempt_id, std::int64_t job_id, con
   started_.erase(attempt_id);
   auto level = v.job_done ? spdlog::level::info : spdlog::level::warn;
   if (opt_.progress) opt_.progress->clear();
-  spdlog::log(level, "job {} attempt {} (phi target {}): {} -> {}{}", q.text(0).substr(0, 12),
-              q.int64(2), target ? target->dump() : "-", what, q.text(3),
+  // The integer id is what `jamlab show` and the tables take; the history says which run.
+  const auto history = q.opt_text(4);
+  spdlog::log(level, "job {} ({}) attempt {}, history {}, phi target {}: {} -> {}{}", job_id,
+              q.text(0).substr(0, 12), q.int64(2), history ? *history : "-",
+              target ? target->dump() : "-", what, q.text(3),
               std::isfinite(took) ? fmt::format(" [{:.1f} s]", took) : "");
 }
 
@@ -299,6 +319,15 @@ void Scheduler::report_progress() {
                         eta_seconds());
 }
 
+void Scheduler::log_progress() {
+  auto s = summary();
+  int more = 0;
+  for (auto& c : controllers_) more += c->expected_more_jobs(store_);
+  spdlog::info("progress: {}/{} jobs done, {} failed, {} running, ETA {}", s.jobs_done,
+               s.jobs_total + more, s.jobs_failed, executor_.running(),
+               format_duration(eta_seconds()));
+}
+
 LaunchRequest Scheduler::launch_request(const PendingJob& job, std::int64_t attempt_id,
                                         const std::filesystem::path& dir) const {
   LaunchRequest r;
@@ -342,6 +371,9 @@ RunSummary Scheduler::run() {
   }
   RunSummary result;
   double last_beat = now_seconds();
+  double last_progress_line = now_seconds();
+  const bool progress_lines =
+      opt_.progress_every_s > 0 && !(opt_.progress && opt_.progress->enabled());
   bool dirty = true;  // the progress bar needs redrawing
   while (true) {
     if (opt_.interrupt && opt_.interrupt->load()) {
@@ -397,6 +429,10 @@ RunSummary Scheduler::run() {
         return s;  // as if killed: no session end, attempts left running
       }
     }
+    if (progress_lines && now_seconds() - last_progress_line >= opt_.progress_every_s) {
+      log_progress();
+      last_progress_line = now_seconds();
+    }
     if (now_seconds() - last_beat > opt_.heartbeat_s) {
       std::vector<std::int64_t> ids;
       for (const auto& a : store_.running_attempts()) ids.push_back(a.record.attempt_id);
@@ -407,6 +443,7 @@ RunSummary Scheduler::run() {
     }
   }
   if (opt_.progress) opt_.progress->clear();
+  if (progress_lines) log_progress();  // a log always ends with where the study stands
   int handled = result.handled;
   result = summary();
   result.handled = handled;

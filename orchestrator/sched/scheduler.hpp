@@ -13,6 +13,7 @@
 
 #include "control/stage_controller.hpp"
 #include "db/db.hpp"
+#include "exec/attempt_verdict.hpp"
 #include "exec/executor.hpp"
 #include "sched/progress.hpp"
 #include "store/store.hpp"
@@ -36,6 +37,9 @@ struct SchedulerOptions {
   std::optional<int> crash_after;  // tests: stop dead after N handled attempts
   const std::atomic<bool>* interrupt = nullptr;
   Progress* progress = nullptr;
+  // Without a progress bar (no terminal: a log file, nohup, Slurm), a progress line with the
+  // ETA this often [s]; 0 turns it off.
+  double progress_every_s = 30;
 };
 
 struct RunSummary {
@@ -87,6 +91,8 @@ class Scheduler {
   bool session_alive(const SessionRow& s);
   RunSummary summary();
   void report_progress();
+  void log_progress();  // one line, for logs without a terminal
+  void log_attempt_end(std::int64_t job_id, std::int64_t attempt_id, const Verdict& v);
   double eta_seconds();
 
   Db& db_;

@@ -141,6 +141,35 @@ TEST(Cli, ValidateAndDryRunRunTheWorkersChecks) {
   EXPECT_FALSE(fs::exists(dir / "d-runs"));  // a dry run records nothing
 }
 
+// A small grid: long enough for a few progress lines, short enough for a unit test.
+const char* kTinyStudy = R"({
+  "name": "tiny", "seed": 3,
+  "base": {"scene": {"n": 64, "material": "silicone_droplets"},
+           "protocol": {"rate": 0.015, "relax": {"window": 2000, "max_steps": 4000}}},
+  "stages": [{"name": "grid", "kind": "grid", "axes": {"protocol.phi": [0.40, 0.50, 0.66, 0.70]}}]
+})";
+
+// Without a terminal the log names each job by id, hash and history, shows NULL as "-", and
+// gets progress lines with an ETA; --log-file keeps a copy.
+TEST(Cli, LogLinesNameTheJobAndProgressComesWithoutATerminal) {
+  TempDir dir;
+  std::ofstream(dir / "tiny.json") << kTinyStudy;
+  ASSERT_EQ(
+      run({jamlab(), "run", (dir / "tiny.json").string(), "--db", (dir / "t.db").string(), "--jobs",
+           "1", "--progress-every", "0.2", "--log-file", (dir / "jamlab.log").string()},
+          dir / "out"),
+      0)
+      << slurp(dir / "out");
+  const std::string log = slurp(dir / "jamlab.log");
+  EXPECT_EQ(log, slurp(dir / "out")) << "the log file holds what stderr got";
+  EXPECT_NE(log.find("job 1 ("), std::string::npos) << log;
+  EXPECT_NE(log.find("history -, phi target 0.4"), std::string::npos) << log;  // grid: none
+  EXPECT_NE(log.find("Z=-"), std::string::npos) << log;  // dilute: no contacts, NULL Z
+  EXPECT_EQ(log.find("nan"), std::string::npos) << log;
+  EXPECT_NE(log.find("progress: "), std::string::npos) << log;
+  EXPECT_NE(log.find(" ETA "), std::string::npos) << log;
+}
+
 // A session left open by a jamlab that died: status must not show it as alive.
 TEST(Cli, StatusTellsADeadOrStaleOrchestratorFromALiveOne) {
   TempDir dir;
