@@ -35,7 +35,8 @@ inline constexpr int kExitRefused = 3;     // study conflict, database busy or t
 inline constexpr int kExitIncomplete = 4;  // finished with failed jobs
 inline constexpr int kExitInterrupted = 130;
 
-int run_command(const RunArgs& args, const std::atomic<bool>& interrupt);
+// `interrupt` counts the signals received (SIGINT, SIGTERM, SIGHUP): Scheduler's protocol.
+int run_command(const RunArgs& args, const std::atomic<int>& interrupt);
 int status_command(const std::filesystem::path& db);
 int report_command(const std::filesystem::path& db);
 // format: csv | json (an array of objects, NULL as null); out: a file, or stdout when empty.

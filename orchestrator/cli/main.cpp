@@ -14,11 +14,12 @@
 
 namespace {
 
-std::atomic<bool> g_interrupt{false};
+std::atomic<int> g_interrupt{0};
 
 extern "C" void on_signal(int) {
-  // A second Ctrl-C while the first is being handled means "now".
-  if (g_interrupt.exchange(true)) std::_Exit(jamlab::orch::kExitInterrupted);
+  // The first signal asks the workers to checkpoint, the second stops them (the scheduler
+  // reads the count); a third, if the loop itself is stuck, leaves at once.
+  if (g_interrupt.fetch_add(1) >= 2) std::_Exit(jamlab::orch::kExitInterrupted);
 }
 
 }  // namespace
@@ -135,6 +136,7 @@ int main(int argc, char** argv) {
       for (int i = 0; i < argc; ++i) run.command_line += (i ? " " : "") + std::string(argv[i]);
       std::signal(SIGINT, on_signal);
       std::signal(SIGTERM, on_signal);
+      std::signal(SIGHUP, on_signal);
       return run_command(run, g_interrupt);
     }
     if (*status_cmd) return status_command(db);

@@ -77,7 +77,7 @@ int validate_command(const std::filesystem::path& file,
   return kExitOk;
 }
 
-int run_command(const RunArgs& a, const std::atomic<bool>& interrupt) {
+int run_command(const RunArgs& a, const std::atomic<int>& interrupt) {
   // The runs directory sits beside the database and would otherwise create a mistyped path.
   const auto db_dir = a.db.parent_path();
   if (!db_dir.empty() && !std::filesystem::is_directory(db_dir)) {

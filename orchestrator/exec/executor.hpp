@@ -82,6 +82,10 @@ class Executor {
   }
   // Stops an attempt; it is not reported by wait() afterwards.
   virtual void cancel(std::int64_t attempt_id) = 0;
+  // Asks a running attempt to checkpoint and stop (the worker's SIGUSR1: exit 5, status
+  // yielded); wait() then reports it as usual. False where this executor cannot ask, and the
+  // caller cancels instead.
+  virtual bool request_yield(std::int64_t /*attempt_id*/) { return false; }
   virtual int running() const = 0;
   // Whether launch actually runs anything (false for dry runs).
   virtual bool executes() const { return true; }

@@ -270,6 +270,13 @@ Reattach LocalExecutor::reattach(const AttemptRecord& a) {
   return Reattach::adopted;
 }
 
+bool LocalExecutor::request_yield(std::int64_t attempt_id) {
+  auto it = procs_.find(attempt_id);
+  if (it == procs_.end()) return false;
+  // The worker itself, not its group: a worker checkpoints on SIGUSR1 and stops (exit 5).
+  return ::kill(static_cast<pid_t>(it->second.pid), SIGUSR1) == 0;
+}
+
 void LocalExecutor::cancel(std::int64_t attempt_id) {
   auto it = procs_.find(attempt_id);
   if (it == procs_.end()) return;

@@ -23,6 +23,7 @@ class LocalExecutor : public Executor {
   std::vector<Completion> wait(std::chrono::milliseconds timeout) override;
   Reattach reattach(const AttemptRecord& attempt) override;
   void cancel(std::int64_t attempt_id) override;
+  bool request_yield(std::int64_t attempt_id) override;
   int running() const override { return static_cast<int>(procs_.size()); }
   // The spare waiting for the next job, if any.
   std::optional<std::int64_t> spare_pid() const {

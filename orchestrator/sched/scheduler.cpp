@@ -361,6 +361,58 @@ int Scheduler::plan() {
   return n;
 }
 
+void Scheduler::cancel_running(const char* why) {
+  Transaction tx(db_);
+  for (const auto& a : store_.running_attempts()) {
+    executor_.cancel(a.record.attempt_id);
+    store_.end_attempt(a.record.attempt_id, "cancelled", "cancelled", why, std::nullopt,
+                       std::nullopt);
+    store_.job_requeue(a.job_id, false, "cancelled");
+  }
+  store_.end_session(*store_.session(), "interrupted");
+  tx.commit();
+}
+
+bool Scheduler::handle_interrupt(bool& yielding, double& yield_asked_at) {
+  if (opt_.progress) opt_.progress->clear();
+  // Attempts that ended meanwhile keep their results.
+  for (const auto& c : executor_.wait(std::chrono::milliseconds(0))) handle(c);
+  if (opt_.interrupt->load() > 1 ||
+      (yielding && now_seconds() - yield_asked_at > opt_.yield_grace_s)) {
+    spdlog::warn("stopping {} running worker(s) now; their attempts are cancelled",
+                 executor_.running());
+    cancel_running("interrupted by the user");
+    return true;
+  }
+  if (!yielding) {
+    yielding = true;
+    yield_asked_at = now_seconds();
+    int asked = 0;
+    for (const auto& a : store_.running_attempts()) {
+      if (executor_.request_yield(a.record.attempt_id)) {
+        ++asked;
+        continue;
+      }
+      executor_.cancel(a.record.attempt_id);  // cannot checkpoint: stop it as before
+      Transaction tx(db_);
+      store_.end_attempt(a.record.attempt_id, "cancelled", "cancelled", "interrupted by the user",
+                         std::nullopt, std::nullopt);
+      store_.job_requeue(a.job_id, false, "cancelled");
+      tx.commit();
+    }
+    spdlog::warn(
+        "interrupted: {} running worker(s) asked to checkpoint and stop; the same command "
+        "resumes them (interrupt again to stop them at once)",
+        asked);
+  }
+  if (executor_.running() > 0) return false;
+  Transaction tx(db_);
+  store_.end_session(*store_.session(), "interrupted");
+  tx.commit();
+  spdlog::warn("interrupted: every worker has stopped; run the same command to continue");
+  return true;
+}
+
 RunSummary Scheduler::run() {
   open_session();
   recover();
@@ -374,32 +426,22 @@ RunSummary Scheduler::run() {
   double last_progress_line = now_seconds();
   const bool progress_lines =
       opt_.progress_every_s > 0 && !(opt_.progress && opt_.progress->enabled());
-  bool dirty = true;  // the progress bar needs redrawing
+  bool dirty = true;      // the progress bar needs redrawing
+  bool yielding = false;  // a signal came: no new launches, the workers are checkpointing
+  double yield_asked_at = 0;
   while (true) {
-    if (opt_.interrupt && opt_.interrupt->load()) {
-      if (opt_.progress) opt_.progress->clear();
-      // Attempts that ended meanwhile keep their results.
-      for (const auto& c : executor_.wait(std::chrono::milliseconds(0))) handle(c);
-      spdlog::warn("interrupted: stopping {} running worker(s); run the same command to continue",
-                   executor_.running());
-      Transaction tx(db_);
-      for (const auto& a : store_.running_attempts()) {
-        executor_.cancel(a.record.attempt_id);
-        store_.end_attempt(a.record.attempt_id, "cancelled", "cancelled", "interrupted by the user",
-                           std::nullopt, std::nullopt);
-        store_.job_requeue(a.job_id, false, "cancelled");
-      }
-      store_.end_session(*store_.session(), "interrupted");
-      tx.commit();
+    if (opt_.interrupt && opt_.interrupt->load() > 0 &&
+        handle_interrupt(yielding, yield_asked_at)) {
       result = summary();
       result.interrupted = true;
       return result;
     }
-    while (executor_.running() < opt_.slots && launch_next()) dirty = true;
+    if (!yielding)
+      while (executor_.running() < opt_.slots && launch_next()) dirty = true;
     flush_launches();
     if (dirty) report_progress();
     dirty = false;
-    if (executor_.running() == 0) {
+    if (executor_.running() == 0 && !yielding) {
       Transaction tx(db_);
       reconcile_all();
       bool more = store_.next_pending(ctx_.study_id).has_value();
@@ -416,7 +458,7 @@ RunSummary Scheduler::run() {
     // are ingested, so that the ingestion (about 4 ms a job) overlaps its run instead of
     // holding the freed slot. Which jobs run does not change: only jobs known before these
     // results can start here, and a probe's start checkpoint only shortens its compression.
-    if (!done.empty())
+    if (!done.empty() && !yielding)
       while (executor_.running() < opt_.slots && launch_next()) {
       }
     for (const auto& c : done) {

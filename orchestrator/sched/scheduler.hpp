@@ -35,7 +35,11 @@ struct SchedulerOptions {
   double stale_after_s = kStaleSessionS;  // another host's session with an older beat is dead
   std::chrono::milliseconds poll{100};
   std::optional<int> crash_after;  // tests: stop dead after N handled attempts
-  const std::atomic<bool>* interrupt = nullptr;
+  // Signals received (SIGINT, SIGTERM, SIGHUP). The first asks every running worker to
+  // checkpoint and stop and waits for them (their attempts end yielded, and the next run
+  // resumes them); the second stops the workers at once (attempts cancelled).
+  const std::atomic<int>* interrupt = nullptr;
+  double yield_grace_s = 300;  // after the first signal, then the workers are stopped
   Progress* progress = nullptr;
   // Without a progress bar (no terminal: a log file, nohup, Slurm), a progress line with the
   // ETA this often [s]; 0 turns it off.
@@ -92,6 +96,9 @@ class Scheduler {
   RunSummary summary();
   void report_progress();
   void log_progress();  // one line, for logs without a terminal
+  // After a signal: asks the workers to yield and waits; true when the session should end.
+  bool handle_interrupt(bool& yielding, double& yield_asked_at);
+  void cancel_running(const char* why);
   void log_attempt_end(std::int64_t job_id, std::int64_t attempt_id, const Verdict& v);
   double eta_seconds();
 

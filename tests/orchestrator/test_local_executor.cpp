@@ -201,10 +201,11 @@ TEST(LocalExecutor, CtrlCStopsWorkersAndResumes) {
   ::kill(pid, SIGINT);
   EXPECT_EQ(wait_exit(pid), 130) << slurp(dir / "log");
   {
+    // The two running workers were asked to checkpoint and stop, and did.
     Db db(dir / "i.db");
-    Statement q(db, "SELECT COUNT(*) FROM attempts WHERE state='cancelled'");
+    Statement q(db, "SELECT COUNT(*) FROM attempts WHERE state='yielded'");
     q.step();
-    EXPECT_EQ(q.int64(0), 2);
+    EXPECT_EQ(q.int64(0), 2) << slurp(dir / "log");
   }
   ::setenv("FAKE_WORKER_SLEEP", "0.1", 1);
   EXPECT_EQ(wait_exit(spawn(cmd, dir / "log")), 0) << slurp(dir / "log");
