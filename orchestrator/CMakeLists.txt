@@ -44,6 +44,7 @@ add_library(jamlab_orch STATIC
   cli/status_command.cpp
   cli/report_command.cpp
   cli/export_command.cpp
+  cli/jobs_command.cpp
 )
 target_include_directories(jamlab_orch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${CMAKE_BINARY_DIR}/generated)

@@ -1,6 +1,7 @@
 #pragma once
 // The subcommands of `jamlab`; each returns the process exit code.
 #include <atomic>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -42,6 +43,15 @@ int report_command(const std::filesystem::path& db);
 // format: csv | json (an array of objects, NULL as null); out: a file, or stdout when empty.
 int export_command(const std::filesystem::path& db, const std::string& table,
                    const std::string& format, const std::filesystem::path& out);
+// Inspecting and tidying jobs (cli/jobs_command.cpp). JOB is an integer id or a hash prefix.
+int jobs_command(const std::filesystem::path& db, const std::optional<std::string>& state,
+                 const std::optional<std::int64_t>& history);
+int show_command(const std::filesystem::path& db, const std::string& job);
+// Failed jobs (all, or those named) back to pending with a fresh retry budget.
+int retry_command(const std::filesystem::path& db, const std::vector<std::string>& jobs);
+// Deletes what no result needs: attempt directories of done jobs other than their result's,
+// and all but result.json, final.extxyz and contacts.csv of jobs only superseded versions use.
+int clean_command(const std::filesystem::path& db, bool dry_run);
 // The study parser and the worker's check of every job the study starts with, as `run`.
 int validate_command(const std::filesystem::path& study,
                      const std::optional<std::filesystem::path>& worker);

@@ -101,6 +101,25 @@ int main(int argc, char** argv) {
   export_cmd->add_flag_callback(
       "--csv", [&] { format = "csv"; }, "same as --format csv");
   export_cmd->add_option("--out", out_file, "write to this file instead of stdout");
+  std::string job_state, job_key;
+  std::int64_t history_id = 0;
+  std::vector<std::string> job_keys;
+  bool dry_run_clean = false;
+  auto* jobs_cmd = app.add_subcommand("jobs", "list jobs: id, hash, state, history, result");
+  jobs_cmd->add_option("--db", db, "database")->required();
+  jobs_cmd->add_option("--state", job_state, "pending, running, done or failed")
+      ->check(CLI::IsMember({"pending", "running", "done", "failed"}));
+  jobs_cmd->add_option("--history", history_id, "only jobs of this history id");
+  auto* show_cmd = app.add_subcommand("show", "one job: directory, job.json, result, attempts");
+  show_cmd->add_option("--db", db, "database")->required();
+  show_cmd->add_option("job", job_key, "job id or hash prefix")->required();
+  auto* retry_cmd = app.add_subcommand("retry", "queue failed jobs again (all, or those named)");
+  retry_cmd->add_option("--db", db, "database")->required();
+  retry_cmd->add_option("jobs", job_keys, "job ids or hash prefixes (default: every failed job)");
+  auto* clean_cmd =
+      app.add_subcommand("clean", "delete run files no result needs (results and packings stay)");
+  clean_cmd->add_option("--db", db, "database")->required();
+  clean_cmd->add_flag("--dry-run", dry_run_clean, "only say what would be deleted");
   std::string study_file;
   auto* validate_cmd = app.add_subcommand(
       "validate", "check a study file and every job it starts with, as run does");
@@ -142,6 +161,13 @@ int main(int argc, char** argv) {
     if (*status_cmd) return status_command(db);
     if (*report_cmd) return report_command(db);
     if (*export_cmd) return export_command(db, table, format, out_file);
+    if (*jobs_cmd)
+      return jobs_command(
+          db, job_state.empty() ? std::nullopt : std::optional<std::string>(job_state),
+          jobs_cmd->count("--history") ? std::optional<std::int64_t>(history_id) : std::nullopt);
+    if (*show_cmd) return show_command(db, job_key);
+    if (*retry_cmd) return retry_command(db, job_keys);
+    if (*clean_cmd) return clean_command(db, dry_run_clean);
     if (*validate_cmd)
       return validate_command(
           study_file, worker.empty() ? std::nullopt : std::optional<std::filesystem::path>(worker));

@@ -1,5 +1,6 @@
 // The command line as docs/orchestrator.md describes it: exit codes, global options after the
 // subcommand, --version, export formats, and refusals that name what is wrong.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -168,6 +169,82 @@ TEST(Cli, LogLinesNameTheJobAndProgressComesWithoutATerminal) {
   EXPECT_EQ(log.find("nan"), std::string::npos) << log;
   EXPECT_NE(log.find("progress: "), std::string::npos) << log;
   EXPECT_NE(log.find(" ETA "), std::string::npos) << log;
+}
+
+std::string fake_worker() {
+  return (test::source_dir() / "tests/orchestrator/fake_worker.sh").string();
+}
+
+std::int64_t scalar(const fs::path& db, const std::string& sql) {
+  Db d(db);
+  Statement q(d, sql);
+  q.step();
+  return q.int64(0);
+}
+
+// jobs, show, retry and clean on a study whose phi = 0.66 job always fails (the fake worker
+// exits 4 there) and that gets a second version.
+TEST(Cli, JobsShowRetryAndCleanAsTheirHelpSays) {
+  TempDir dir;
+  auto study = [&](const std::string& phis) {
+    std::ofstream(dir / "s.json") << R"({"name": "g", "seed": 1,
+      "base": {"scene": {"n": 10}, "protocol": {}},
+      "execution": {"max_attempts": 2},
+      "stages": [{"name": "grid", "kind": "grid", "axes": {"protocol.phi": [)" +
+                                         phis + "]}}]}";
+  };
+  const std::string db = (dir / "g.db").string();
+  const std::vector<std::string> run_cmd = {
+      jamlab(), "run", (dir / "s.json").string(), "--db", db, "--worker", fake_worker()};
+  study("0.60, 0.66");
+  ASSERT_EQ(run(run_cmd, dir / "run1"), 4) << slurp(dir / "run1");
+
+  ASSERT_EQ(run({jamlab(), "jobs", "--db", db, "--state", "failed"}, dir / "jobs"), 0);
+  const std::string jobs = slurp(dir / "jobs");
+  EXPECT_NE(jobs.find("0.66"), std::string::npos) << jobs;
+  EXPECT_EQ(jobs.find("0.6 "), std::string::npos) << jobs;
+  EXPECT_NE(jobs.find("1 job(s)"), std::string::npos) << jobs;
+
+  const std::int64_t failed = scalar(db, "SELECT id FROM jobs WHERE state = 'failed'");
+  Db d(db);
+  Statement h(d, "SELECT substr(hash, 1, 8) FROM jobs WHERE id = ?");
+  h.bind(1, failed);
+  h.step();
+  ASSERT_EQ(run({jamlab(), "show", "--db", db, h.text(0)}, dir / "show"), 0);
+  const std::string show = slurp(dir / "show");
+  EXPECT_NE(show.find(fmt::format("job {} (", failed)), std::string::npos) << show;
+  EXPECT_NE(show.find("failed, 2 attempt(s)"), std::string::npos) << show;
+  EXPECT_NE(show.find("job.json:"), std::string::npos) << show;
+  EXPECT_NE(show.find("\"phi\": 0.66"), std::string::npos) << show;
+  EXPECT_EQ(run({jamlab(), "show", "--db", db, "zzzz"}, dir / "show2"), 1);
+
+  ASSERT_EQ(run({jamlab(), "retry", "--db", db}, dir / "retry"), 0) << slurp(dir / "retry");
+  EXPECT_NE(slurp(dir / "retry").find("1 failed job(s) queued again"), std::string::npos);
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM jobs WHERE state = 'pending'"), 1);
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM events WHERE kind = 'job.retry'"), 1);
+  // A fresh budget: two more attempts before it fails again.
+  ASSERT_EQ(run(run_cmd, dir / "run2"), 4) << slurp(dir / "run2");
+  EXPECT_EQ(scalar(db, fmt::format("SELECT attempts FROM jobs WHERE id = {}", failed)), 4);
+
+  // Version 2 no longer asks for phi = 0.60: that job's checkpoints go, its result stays.
+  study("0.62");
+  ASSERT_EQ(run({jamlab(), "run", (dir / "s.json").string(), "--db", db, "--worker", fake_worker(),
+                 "--new-version"},
+                dir / "run3"),
+            0)
+      << slurp(dir / "run3");
+  Statement w(d,
+              "SELECT a.work_dir FROM attempts a JOIN jobs j ON j.id = a.job_id"
+              " WHERE json_extract(j.spec, '$.protocol.phi') = 0.6");
+  ASSERT_TRUE(w.step());
+  const fs::path old_dir = w.text(0);
+  std::ofstream(old_dir / "checkpoint-end.bin") << std::string(1000, 'x');
+  ASSERT_EQ(run({jamlab(), "clean", "--db", db, "--dry-run"}, dir / "c1"), 0);
+  EXPECT_TRUE(fs::exists(old_dir / "checkpoint-end.bin"));
+  ASSERT_EQ(run({jamlab(), "clean", "--db", db}, dir / "c2"), 0) << slurp(dir / "c2");
+  EXPECT_NE(slurp(dir / "c2").find("only superseded study versions use"), std::string::npos);
+  EXPECT_FALSE(fs::exists(old_dir / "checkpoint-end.bin"));
+  EXPECT_TRUE(fs::exists(old_dir / "result.json"));
 }
 
 // A session left open by a jamlab that died: status must not show it as alive.
