@@ -13,7 +13,7 @@ if(TARGET jamlab-worker)
   add_dependencies(orch_local_executor_tests jamlab-worker)
 endif()
 jamlab_add_test(orch_end_to_end_tests LABEL orchestrator
-  SOURCES test_end_to_end.cpp test_cli.cpp test_interrupt.cpp
+  SOURCES test_end_to_end.cpp test_cli.cpp test_interrupt.cpp test_doc_queries.cpp
   LIBS jamlab_orch TIMEOUT 900)
 # The end-to-end test runs the real binaries.
 add_dependencies(orch_end_to_end_tests jamlab)
