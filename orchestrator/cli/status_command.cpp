@@ -51,12 +51,18 @@ int status_command(const std::filesystem::path& file) {
         "  AND u.stage_id=hs.stage_id),"
         " (SELECT SUM(r.wall_time) FROM job_uses u JOIN results r ON r.job_id=u.job_id"
         "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id),"
+        // Attempts since this version was created: a job reused from an earlier version
+        // ran then, and its time is that version's.
         " (SELECT (julianday(MAX(a.ended_at)) - julianday(MIN(a.started_at))) * 86400.0"
         "  FROM job_uses u JOIN attempts a ON a.job_id=u.job_id"
-        "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id),"
+        "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id"
+        "  AND a.started_at >= s.created_at),"
         " (SELECT COUNT(*) FROM job_uses u JOIN jobs j ON j.id=u.job_id"
         "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id"
-        "  AND json_extract(j.spec, '$.protocol.start.kind')='checkpoint')"
+        "  AND json_extract(j.spec, '$.protocol.start.kind')='checkpoint'),"
+        " (SELECT COUNT(*) FROM job_uses u JOIN results r ON r.job_id=u.job_id"
+        "  JOIN attempts a ON a.id=r.attempt_id WHERE u.history_id=v.history_id"
+        "  AND u.stage_id=hs.stage_id AND a.started_at < s.created_at)"
         " FROM v_phi_c v JOIN studies s ON s.name=v.study AND s.version=v.version"
         " JOIN histories hs ON hs.id=v.history_id"
         " WHERE s.id=? ORDER BY v.history_id");
@@ -73,9 +79,11 @@ int status_command(const std::filesystem::path& file) {
           b.is_null(8) ? "" : "  (" + b.text(8) + ")");
       std::cout << fmt::format(
           "      cost: {} steps ({} compressing), worker wall {:.1f} s, elapsed {:.1f} s, {} "
-          "branched probes\n",
+          "branched probes{}\n",
           b.opt_int64(9).value_or(0), b.opt_int64(10).value_or(0), b.opt_real(11).value_or(0.0),
-          b.opt_real(12).value_or(0.0), b.opt_int64(13).value_or(0));
+          b.opt_real(12).value_or(0.0), b.opt_int64(13).value_or(0),
+          b.int64(14) ? fmt::format(", {} job(s) reused from an earlier version", b.int64(14))
+                      : "");
     }
   }
   Statement fails(d, "SELECT failure_reason, COUNT(*) FROM jobs WHERE state='failed' GROUP BY 1");

@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "db/db.hpp"
 #include "support/child_process.hpp"
@@ -245,6 +247,41 @@ TEST(Cli, JobsShowRetryAndCleanAsTheirHelpSays) {
   EXPECT_NE(slurp(dir / "c2").find("only superseded study versions use"), std::string::npos);
   EXPECT_FALSE(fs::exists(old_dir / "checkpoint-end.bin"));
   EXPECT_TRUE(fs::exists(old_dir / "result.json"));
+}
+
+// Two versions of one study: report labels each row with its version, and status does not
+// count the reused jobs' time, which the first version spent, as the second's.
+TEST(Cli, TwoVersionsOfAStudyAreToldApart) {
+  TempDir dir;
+  auto write = [&](double tolerance) {
+    std::ofstream(dir / "b.json") << R"({"name": "bis", "seed": 1,
+      "base": {"scene": {"n": 10}, "protocol": {}},
+      "stages": [{"name": "phi_c", "kind": "bisection", "lo": 0.60, "hi": 0.70,
+                  "tolerance": )" << tolerance
+                                  << R"(, "max_probes": 8}]})";
+  };
+  const std::string db = (dir / "b.db").string();
+  std::vector<std::string> cmd = {jamlab(),   "run",        (dir / "b.json").string(), "--db", db,
+                                  "--worker", fake_worker()};
+  write(0.02);
+  ASSERT_EQ(run(cmd, dir / "r1"), 0) << slurp(dir / "r1");
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // versions seconds apart
+  write(0.005);
+  cmd.push_back("--new-version");
+  ASSERT_EQ(run(cmd, dir / "r2"), 0) << slurp(dir / "r2");
+  ASSERT_EQ(run({jamlab(), "report", "--db", db}, dir / "report"), 0);
+  const std::string report = slurp(dir / "report");
+  EXPECT_NE(report.find("[bis v1]"), std::string::npos) << report;
+  EXPECT_NE(report.find("[bis v2]"), std::string::npos) << report;
+  ASSERT_EQ(run({jamlab(), "status", "--db", db}, dir / "status"), 0);
+  const std::string status = slurp(dir / "status");
+  EXPECT_NE(status.find("reused from an earlier version"), std::string::npos) << status;
+  // The second version's elapsed time starts with it, after the pause.
+  const auto v2 = status.find("version 2");
+  ASSERT_NE(v2, std::string::npos) << status;
+  const auto elapsed = status.find("elapsed ", v2);
+  ASSERT_NE(elapsed, std::string::npos) << status;
+  EXPECT_LT(std::stod(status.substr(elapsed + 8)), 2.5) << status;
 }
 
 // A session left open by a jamlab that died: status must not show it as alive.

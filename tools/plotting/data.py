@@ -53,7 +53,8 @@ def connect(path):
 def _label(row):
     system = row["system"] or row["label"]
     rate = row["rate"]
-    return f"{system}, {rate:g} m/s" if rate is not None else system
+    unit = row["rate_unit"] if "rate_unit" in row.keys() and row["rate_unit"] else "m/s"
+    return f"{system}, {rate:g} {unit}" if rate is not None else system
 
 
 def load_histories(db):
@@ -62,10 +63,16 @@ def load_histories(db):
         "SELECT t.*, h.params, h.spec FROM v_table t JOIN histories h ON h.id = t.history_id "
         "ORDER BY t.study, t.version, t.history_id").fetchall()
     histories = []
+    versions = {}
+    for row in rows:
+        versions.setdefault(row["study"], set()).add(row["version"])
     for row in rows:
         hid = row["history_id"]
+        label = _label(row)
+        if len(versions[row["study"]]) > 1:  # two versions of a study must not share a legend
+            label += f" (v{row['version']})"
         histories.append(History(
-            id=hid, study=row["study"], version=row["version"], label=_label(row),
+            id=hid, study=row["study"], version=row["version"], label=label,
             params=json.loads(row["params"]), material=_material(row["spec"]), phi_c=row["phi_c"],
             packings=_packings(db, hid), fits=_fits(db, hid), probes=_probes(db, hid)))
     return histories
