@@ -15,7 +15,8 @@ add_library(jamlab_core STATIC
   stability_guard.cpp
   tangential_history.cpp
   thermo_log.cpp
-  thread_buffers.cpp)
+  thread_buffers.cpp
+  trajectory_dump.cpp)
 target_include_directories(jamlab_core PUBLIC ${PROJECT_SOURCE_DIR}/engine
   ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(jamlab_core PUBLIC jamlab_measure nlohmann_json::nlohmann_json

@@ -183,6 +183,11 @@ JobSpec parse_job(const nlohmann::json& job, const std::string& base_dir) {
   if (!top.has("protocol")) throw InputError("protocol", "is required");
   spec.scene = parse_scene(top.object("scene"));
   spec.protocol = parse_protocol(top.object("protocol"), spec.scene, base_dir);
+  if (top.has("output")) {
+    JsonFields o = top.object("output");
+    spec.output.dump_every = o.integer("dump_every", 0, 0, std::numeric_limits<long long>::max());
+    o.finish();
+  }
   const nlohmann::json& m = top.raw("measure");
   if (!m.is_null()) {
     if (!m.is_object()) throw InputError("measure", "must be a JSON object, got " + describe(m));
@@ -267,7 +272,10 @@ nlohmann::json JobSpec::resolved() const {
   } else {
     pr["steps"] = p.steps;
   }
-  return {{"scene", sc}, {"protocol", pr}, {"measure", measure}};
+  return {{"scene", sc},
+          {"protocol", pr},
+          {"output", {{"dump_every", output.dump_every}}},
+          {"measure", measure}};
 }
 
 }  // namespace jamlab

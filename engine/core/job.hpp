@@ -66,9 +66,14 @@ struct ProtocolSpec {
   StartSpec start;
 };
 
+struct OutputSpec {
+  long long dump_every = 0;  // trajectory.extxyz frame every this many steps; 0: none
+};
+
 struct JobSpec {
   SceneSpec scene;
   ProtocolSpec protocol;
+  OutputSpec output;
   nlohmann::json measure = nlohmann::json::object();  // validated by the measurement module
   nlohmann::json source;                              // the job as given
 

@@ -22,6 +22,7 @@
 #include "core/stiffest_mode.hpp"
 #include "core/thermo_log.hpp"
 #include "core/touching_pairs.hpp"
+#include "core/trajectory_dump.hpp"
 
 namespace jamlab {
 
@@ -253,6 +254,8 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
     rep = observe_state(sys, law);
   }
   ThermoLog thermo(out_dir + "/thermo.csv", proto.log_every);
+  TrajectoryDump dump(out_dir + "/trajectory.extxyz", job.output.dump_every);
+  dump.write(sys);
   Heartbeat heartbeat(out_dir, sys.step);
   auto phi_now = [&]() { return sys.phi(); };
   const CheckpointMeta meta{out.dt, job.resolved().dump()};
@@ -266,6 +269,7 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
     guard.check(rep, sys.step);
     heartbeat.beat(sys.step, phi_now);
     if (thermo.due(sys.step)) thermo.write(sys, rep, pressure_of(rep.tally, sys.box.volume()));
+    if (dump.due(sys.step)) dump.write(sys);
   };
   auto advance = [&](double new_edge) {
     rep = vv.step(sys, new_edge);
@@ -274,6 +278,7 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
     if (sys.step % kTimeStepCheckEvery == 0)
       guard.check_time_step(stiffest_mode_omega(sys, law), sys.step);
     if (thermo.due(sys.step)) thermo.write(sys, rep, pressure_of(rep.tally, sys.box.volume()));
+    if (dump.due(sys.step)) dump.write(sys);
   };
   const double friction = scene.frictional() ? scene.friction : 0.0;
   auto rigidity = [&]() { return measure::count_rigidity(snapshot(sys, law, friction)); };
@@ -354,6 +359,7 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
     out.potential_energy = contact_energy(sys, law);
   }
   thermo.flush();
+  dump.finish(sys);
   out.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return out;

@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 #include "core/checkpoint.hpp"
 #include "core/errors.hpp"
 #include "measure/packing_io.hpp"
@@ -291,6 +295,54 @@ TEST(Fire, AgreesWithDampedMdAndClassifiesBothSides) {
   const RunOutcome c = run_job(parse_job(below), dir / "below");
   EXPECT_EQ(c.classification, "unjammed");
   EXPECT_EQ(c.status, "converged");
+}
+
+}  // namespace
+}  // namespace jamlab
+
+namespace jamlab {
+namespace {
+
+// output.dump_every: one frame every K steps from the start, plus the last state; each frame
+// a complete extended XYZ frame whose step and box follow the run.
+TEST(Trajectory, DumpEveryWritesAFramePerIntervalAndTheLastState) {
+  test::TempDir dir;
+  nlohmann::json j = droplet_job(60, 0.5);
+  j["output"] = {{"dump_every", 250}};
+  const RunOutcome out = run_job(parse_job(j), dir / "t");
+  ASSERT_NE(out.status, "unstable") << out.message;
+  std::ifstream in(dir / "t/trajectory.extxyz");
+  std::string line;
+  std::vector<long long> steps;
+  std::vector<double> edges;
+  while (std::getline(in, line)) {
+    ASSERT_EQ(line, "60");
+    ASSERT_TRUE(std::getline(in, line));
+    const auto s = line.find(" step=");
+    ASSERT_NE(s, std::string::npos) << line;
+    steps.push_back(std::stoll(line.substr(s + 6)));
+    edges.push_back(std::stod(line.substr(line.find("Lattice=\"") + 9)));
+    for (int i = 0; i < 60; ++i) {
+      ASSERT_TRUE(std::getline(in, line));
+      std::istringstream fields(line);
+      int id = -1;
+      double x[7];
+      fields >> id;
+      for (double& v : x) fields >> v;
+      ASSERT_TRUE(fields) << line;
+      EXPECT_EQ(id, i);
+    }
+  }
+  ASSERT_GE(steps.size(), 3u);
+  EXPECT_EQ(steps.front(), 0);
+  EXPECT_EQ(steps.back(), out.steps);
+  for (std::size_t k = 1; k + 1 < steps.size(); ++k) EXPECT_EQ(steps[k], 250 * (long long)k);
+  EXPECT_EQ(static_cast<long long>(steps.size()), out.steps / 250 + 1 + (out.steps % 250 != 0));
+  EXPECT_GT(edges.front(), edges.back());  // the box shrank
+  EXPECT_DOUBLE_EQ(edges.back(), out.edge);
+  // Off by default: no file.
+  (void)run_job(parse_job(droplet_job(60, 0.5)), dir / "p");
+  EXPECT_FALSE(std::filesystem::exists(dir / "p/trajectory.extxyz"));
 }
 
 }  // namespace
