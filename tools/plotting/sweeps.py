@@ -39,20 +39,21 @@ def _sweep_n(infos, system):
 
 
 def _paper_x(row, reading, n):
-    """The Table I rate as gamma t_ref / (2R) at this N, at the strain rate it implies: under
-    the m/s reading the paper's strain rate is gamma / L at N = 10000."""
+    """Where a study that reads Table I's rate as `reading` runs that row at N = n: a box-edge
+    speed is the same at every N; a strain rate is gamma = eps L, with L the box at phi_c."""
     system, _, rate, phi_c = row[0], row[1], row[2], row[3]
-    mat = paper.material_of(system)
-    lp = paper.box_edge(paper.PAPER_N, paper.RADIUS[mat], phi_c)
-    strain = rate / lp if reading == "m/s" else rate
-    return paper.dimensionless(system, strain, "1/s", n=n, phi=phi_c)
+    return paper.dimensionless(system, rate, reading, n=n, phi=phi_c)
 
 
 def plot_rate_sweep(out, db, histories):
-    infos = describe(db, histories)
+    return plot_rate_sweep_of(out, describe(db, histories))
+
+
+def plot_rate_sweep_of(out, infos, name="rate_sweep"):
+    """The figure from HistoryInfos, which may come from several databases."""
     systems = rate_groups(infos)
     if not systems:
-        out.skip("rate_sweep", "no system measured at two or more compression rates")
+        out.skip(name, "no system measured at two or more compression rates")
         return {}
     fig, (ax_phi, ax_z) = plt.subplots(1, 2, figsize=(12, 4.6))
     for i, (system, points) in enumerate(sorted(systems.items())):
@@ -75,18 +76,18 @@ def plot_rate_sweep(out, db, histories):
         what = "box-edge speed" if reading == "m/s" else "strain rate"
         ax_phi.plot([], [], marker, color="gray", mfc=face or "gray", ms=9, ls="none",
                     label=f"Table I, rate read as {what} ({reading})")
-    for z, name in ((4, "Z = 4 (isostatic, mu = inf)"), (6, "Z = 6 (isostatic, mu = 0)")):
+    for z, text in ((4, "Z = 4 (isostatic, mu = inf)"), (6, "Z = 6 (isostatic, mu = 0)")):
         ax_z.axhline(z, color="k", ls=":", lw=0.8)
-        ax_z.annotate(name, (0.01, z), xycoords=("axes fraction", "data"), fontsize=7,
+        ax_z.annotate(text, (0.01, z), xycoords=("axes fraction", "data"), fontsize=7,
                       xytext=(0, 3), textcoords="offset points")
-    for ax, name in ((ax_phi, "phi_c"), (ax_z, "Z_c (fit, rattlers removed)")):
+    for ax, ylabel in ((ax_phi, "phi_c"), (ax_z, "Z_c (fit, rattlers removed)")):
         ax.set_xscale("log")
         ax.set_xlabel("compression rate gamma t_ref / (2R) at the target box edge")
-        ax.set_ylabel(name)
+        ax.set_ylabel(ylabel)
     ax_phi.legend(fontsize=7, framealpha=0.6)
     ax_phi.set_title("phi_c against rate; error bars: seed spread (1 sd)", fontsize=9)
     ax_z.set_title("Z_c against rate", fontsize=9)
-    out.save(fig, "rate_sweep")
+    out.save(fig, name)
     return systems
 
 
