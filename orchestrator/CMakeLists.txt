@@ -21,6 +21,7 @@ add_library(jamlab_orch STATIC
   exec/dry_run_executor.cpp
   exec/fake_executor.cpp
   exec/attempt_verdict.cpp
+  exec/worker_binary.cpp
   exec/worker_preflight.cpp
   exec/command_runner.cpp
   exec/slurm_state.cpp

@@ -10,6 +10,7 @@
 #include "exec/local_executor.hpp"
 #include "exec/slurm_commands.hpp"
 #include "exec/slurm_executor.hpp"
+#include "exec/worker_binary.hpp"
 #include "exec/worker_preflight.hpp"
 #include "sched/scheduler.hpp"
 #include "study/study_parser.hpp"
@@ -116,6 +117,15 @@ int run_command(const RunArgs& a, const std::atomic<int>& interrupt) {
       spdlog::error(
           "worker {} is not an executable file (build target jamlab-worker, or pass --worker)",
           worker.string());
+      return kExitError;
+    }
+    try {
+      const auto bin_dir = a.db.parent_path() / (a.db.stem().string() + "-bin");
+      const WorkerBinary staged = stage_worker_binary(worker, std::filesystem::absolute(bin_dir));
+      worker = staged.path;
+      opt.worker_sha = staged.sha256;
+    } catch (const std::exception& e) {
+      spdlog::error("cannot keep a copy of the worker beside the database: {}", e.what());
       return kExitError;
     }
     std::vector<std::string> problems;

@@ -62,7 +62,11 @@ int status_command(const std::filesystem::path& file) {
         "  AND json_extract(j.spec, '$.protocol.start.kind')='checkpoint'),"
         " (SELECT COUNT(*) FROM job_uses u JOIN results r ON r.job_id=u.job_id"
         "  JOIN attempts a ON a.id=r.attempt_id WHERE u.history_id=v.history_id"
-        "  AND u.stage_id=hs.stage_id AND a.started_at < s.created_at)"
+        "  AND u.stage_id=hs.stage_id AND a.started_at < s.created_at),"
+        // Results of one history that came from different worker binaries.
+        " (SELECT COUNT(DISTINCT a.worker_sha) FROM job_uses u JOIN results r"
+        "  ON r.job_id=u.job_id JOIN attempts a ON a.id=r.attempt_id"
+        "  WHERE u.history_id=v.history_id)"
         " FROM v_phi_c v JOIN studies s ON s.name=v.study AND s.version=v.version"
         " JOIN histories hs ON hs.id=v.history_id"
         " WHERE s.id=? ORDER BY v.history_id");
@@ -84,6 +88,11 @@ int status_command(const std::filesystem::path& file) {
           b.opt_real(12).value_or(0.0), b.opt_int64(13).value_or(0),
           b.int64(14) ? fmt::format(", {} job(s) reused from an earlier version", b.int64(14))
                       : "");
+      if (b.int64(15) > 1)
+        std::cout << fmt::format(
+            "      MIXED BUILDS: its results come from {} different worker binaries "
+            "(attempts.worker_sha)\n",
+            b.int64(15));
     }
   }
   Statement fails(d, "SELECT failure_reason, COUNT(*) FROM jobs WHERE state='failed' GROUP BY 1");

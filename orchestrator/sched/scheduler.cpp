@@ -18,6 +18,7 @@ namespace jamlab::orch {
 
 Scheduler::Scheduler(Db& db, const Study& study, Executor& executor, SchedulerOptions options)
     : db_(db), store_(db), study_(study), executor_(executor), opt_(std::move(options)) {
+  store_.set_worker_sha(opt_.worker_sha);
   if (opt_.host.empty()) opt_.host = host_name();
   if (opt_.pid == 0) opt_.pid = ::getpid();
   if (opt_.slots < 1) opt_.slots = 1;

@@ -44,6 +44,7 @@ struct SchedulerOptions {
   // Without a progress bar (no terminal: a log file, nohup, Slurm), a progress line with the
   // ETA this often [s]; 0 turns it off.
   double progress_every_s = 30;
+  std::string worker_sha;  // the worker binary's SHA-256, recorded with each attempt
 };
 
 struct RunSummary {

@@ -75,7 +75,8 @@ std::int64_t Store::start_attempt(const PendingJob& job, const std::string& exec
   int number = job.attempts + 1;
   Statement(db_,
             "INSERT INTO attempts(job_id, number, session_id, executor, work_dir, state,"
-            " started_at, heartbeat_at) VALUES (?, ?, ?, ?, ?, 'running', ?, ?)")
+            " started_at, heartbeat_at, worker_sha) VALUES (?, ?, ?, ?, ?, 'running', ?, ?,"
+            " NULLIF(?, ''))")
       .bind(1, job.id)
       .bind(2, number)
       .bind(3, session_)
@@ -83,6 +84,7 @@ std::int64_t Store::start_attempt(const PendingJob& job, const std::string& exec
       .bind(5, work_dir)
       .bind(6, now)
       .bind(7, now)
+      .bind(8, worker_sha_)
       .run();
   std::int64_t id = db_.last_insert_id();
   Statement(db_, "UPDATE jobs SET state='running', attempts=?, updated_at=? WHERE id=?")

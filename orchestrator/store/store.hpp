@@ -95,6 +95,8 @@ class Store {
   std::optional<PendingJob> next_pending(std::int64_t study_id);
   std::int64_t start_attempt(const PendingJob& job, const std::string& executor,
                              const std::string& work_dir);
+  // The SHA-256 of the worker binary this session's attempts run, recorded with each.
+  void set_worker_sha(std::string sha) { worker_sha_ = std::move(sha); }
   void record_launch(std::int64_t attempt_id, const LaunchInfo& info);
   void set_resume_from(std::int64_t attempt_id, const std::string& checkpoint);
   // The work directory of the job's latest attempt when that attempt yielded (its
@@ -122,6 +124,7 @@ class Store {
  private:
   Db& db_;
   std::optional<std::int64_t> session_;
+  std::string worker_sha_;
 };
 
 }  // namespace jamlab::orch

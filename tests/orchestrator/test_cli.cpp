@@ -284,6 +284,71 @@ TEST(Cli, TwoVersionsOfAStudyAreToldApart) {
   EXPECT_LT(std::stod(status.substr(elapsed + 8)), 2.5) << status;
 }
 
+// Workers run from a content-addressed copy beside the database: overwriting the binary a
+// study was started with (a rebuild) breaks none of the workers that start next, and a
+// history whose results came from two binaries is flagged.
+TEST(Cli, WorkersRunFromACopySoARebuildNeitherCrashesNorMixesSilently) {
+  TempDir dir;
+  const fs::path worker = dir / "bin" / "jamlab-worker";
+  fs::create_directories(worker.parent_path());
+  fs::copy_file(fake_worker(), worker);
+  std::ofstream(dir / "g.json") << R"({"name": "g", "seed": 1,
+    "base": {"scene": {"n": 10}, "protocol": {}},
+    "stages": [{"name": "grid", "kind": "grid",
+                "axes": {"protocol.phi": [0.60, 0.61, 0.62, 0.63, 0.64, 0.65]}}]})";
+  const std::string db = (dir / "g.db").string();
+  ::setenv("FAKE_WORKER_SLEEP", "0.3", 1);
+  const pid_t pid = ::jamlab::test::spawn({jamlab(), "run", (dir / "g.json").string(), "--db", db,
+                                           "--jobs", "1", "--worker", worker.string()},
+                                          dir / "log");
+  // Once the first job is done, "rebuild" the worker: the file becomes garbage.
+  for (int i = 0; i < 600; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    try {
+      if (fs::exists(db) && scalar(db, "SELECT COUNT(*) FROM results") >= 1) break;
+    } catch (const std::exception&) {
+    }
+  }
+  std::ofstream(worker, std::ios::trunc) << "not a program\n";
+  EXPECT_EQ(::jamlab::test::wait_exit(pid), 0) << slurp(dir / "log");
+  ::setenv("FAKE_WORKER_SLEEP", "0.2", 1);
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM jobs WHERE state = 'done'"), 6);
+  EXPECT_EQ(scalar(db, "SELECT COUNT(DISTINCT worker_sha) FROM attempts"), 1);
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM attempts WHERE worker_sha IS NULL"), 0);
+  int copies = 0;
+  for (const auto& e : fs::directory_iterator(dir / "g-bin")) copies += 1, (void)e;
+  EXPECT_EQ(copies, 1);
+
+  // A bisection continued by a second version with another build: flagged.
+  fs::copy_file(fake_worker(), worker, fs::copy_options::overwrite_existing);
+  auto bisection = [&](double tolerance) {
+    std::ofstream(dir / "b.json") << R"({"name": "b", "seed": 1,
+      "base": {"scene": {"n": 10}, "protocol": {}},
+      "stages": [{"name": "phi_c", "kind": "bisection", "lo": 0.60, "hi": 0.70,
+                  "tolerance": )" << tolerance
+                                  << R"(, "max_probes": 8}]})";
+  };
+  const std::string bdb = (dir / "b.db").string();
+  bisection(0.02);
+  ASSERT_EQ(
+      run({jamlab(), "run", (dir / "b.json").string(), "--db", bdb, "--worker", worker.string()},
+          dir / "b1"),
+      0)
+      << slurp(dir / "b1");
+  std::ofstream(worker, std::ios::app) << "# rebuilt\n";
+  bisection(0.005);
+  ASSERT_EQ(run({jamlab(), "run", (dir / "b.json").string(), "--db", bdb, "--worker",
+                 worker.string(), "--new-version"},
+                dir / "b2"),
+            0)
+      << slurp(dir / "b2");
+  ASSERT_EQ(run({jamlab(), "status", "--db", bdb}, dir / "st"), 0);
+  EXPECT_NE(slurp(dir / "st").find("MIXED BUILDS"), std::string::npos) << slurp(dir / "st");
+  ASSERT_EQ(run({jamlab(), "report", "--db", bdb}, dir / "rep"), 0);
+  EXPECT_NE(slurp(dir / "rep").find("MIXED BUILDS: 2 worker binaries"), std::string::npos)
+      << slurp(dir / "rep");
+}
+
 // A session left open by a jamlab that died: status must not show it as alive.
 TEST(Cli, StatusTellsADeadOrStaleOrchestratorFromALiveOne) {
   TempDir dir;
