@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <regex>
+#include <sstream>
 
 #include "db/db.hpp"
 #include "support/child_process.hpp"
@@ -47,10 +48,24 @@ std::vector<std::string> documented_queries() {
   return out;
 }
 
+// The `sqlite3 DB 'query'` lines of the README.
+std::vector<std::string> readme_queries() {
+  std::istringstream in(slurp(test::source_dir() / "README.md"));
+  std::vector<std::string> out;
+  const std::regex line(R"(^sqlite3 \S+ '([^']+)'\s*$)");
+  std::smatch m;
+  for (std::string l; std::getline(in, l);)
+    if (std::regex_match(l, m, line)) out.push_back(m[1]);
+  return out;
+}
+
 TEST(DocQueries, EveryExampleQueryRunsAndReturnsRows) {
   if (!fs::exists(test::bin_dir() / "jamlab-worker")) GTEST_SKIP() << "needs jamlab-worker";
-  const auto queries = documented_queries();
+  auto queries = documented_queries();
   ASSERT_GE(queries.size(), 8u) << "the example block of docs/orchestrator.md was not found";
+  const auto readme = readme_queries();
+  ASSERT_GE(readme.size(), 3u) << "the README's sqlite3 lines were not found";
+  queries.insert(queries.end(), readme.begin(), readme.end());
   TempDir dir;
   std::ofstream(dir / "docs.json") << kStudy;
   const int rc = ::jamlab::test::run(
