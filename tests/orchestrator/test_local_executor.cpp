@@ -79,8 +79,8 @@ TEST(LocalExecutor, CancelStopsTheWorker) {
   TempDir dir;
   LocalExecutor e(fake_worker());
   auto info = e.launch(request(dir, 1, 0.67));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_TRUE(process_alive(*info.pid, (dir / "a1").string()));
+  // Once the worker has exec'd, its command line names its directory.
+  ASSERT_TRUE(test::eventually([&] { return process_alive(*info.pid, (dir / "a1").string()); }));
   e.cancel(1);
   EXPECT_EQ(e.running(), 0);
   EXPECT_FALSE(process_alive(*info.pid, ""));
@@ -90,7 +90,7 @@ TEST(LocalExecutor, ReattachAdoptsALiveWorkerOnly) {
   TempDir dir;
   LocalExecutor first(fake_worker());
   auto info = first.launch(request(dir, 1, 0.65));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // until it has exec'd
+  ASSERT_TRUE(test::eventually([&] { return process_alive(*info.pid, (dir / "a1").string()); }));
   AttemptRecord rec;
   rec.attempt_id = 1;
   rec.host = host_name();
@@ -197,7 +197,19 @@ TEST(LocalExecutor, CtrlCStopsWorkersAndResumes) {
       "2",    "--worker", fake_worker().string()};
   ::setenv("FAKE_WORKER_SLEEP", "1", 1);
   pid_t pid = spawn(cmd, dir / "log");
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // Both workers running and exec'd: then the interrupt has two workers to ask.
+  ASSERT_TRUE(test::eventually([&] {
+    try {
+      if (!fs::exists(dir / "i.db")) return false;
+      Db db(dir / "i.db");
+      Statement q(db, "SELECT pid, work_dir FROM attempts WHERE state = 'running'");
+      int alive = 0;
+      while (q.step()) alive += !q.is_null(0) && worker_alive(q.int64(0), q.text(1));
+      return alive == 2;
+    } catch (const std::exception&) {
+      return false;  // the schema is still being created
+    }
+  })) << slurp(dir / "log");
   ::kill(pid, SIGINT);
   EXPECT_EQ(wait_exit(pid), 130) << slurp(dir / "log");
   {

@@ -138,12 +138,7 @@ TEST(SpareWorker, IsReapedWithTheExecutorAndItsWorkerIsFoundByItsFiles) {
          {{"phi", 0.62}, {"rate", 0.2}}}}.dump(1);  // a hundred times slower
     auto info = e.launch(long_job);
     ASSERT_EQ(info.pid, spare);
-    bool found = false;
-    for (int i = 0; i < 100 && !found; ++i) {
-      found = worker_alive(spare, long_job.work_dir);
-      if (!found) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    EXPECT_TRUE(found);
+    EXPECT_TRUE(test::eventually([&] { return worker_alive(spare, long_job.work_dir); }));
     EXPECT_FALSE(process_alive(spare, long_job.work_dir.string()));  // its command line: no
     EXPECT_FALSE(worker_alive(spare, dir / "a1"));
     EXPECT_EQ(find_worker(long_job.work_dir), std::optional<std::int64_t>(spare));

@@ -29,6 +29,18 @@ inline std::filesystem::path bin_dir() {
 }
 
 // A file's whole content ("" when it cannot be read).
+// Waits for an event instead of sleeping a fixed time: true as soon as `happened()` holds,
+// false after `limit`. A loaded machine then makes a test slower, never red.
+template <class Predicate>
+bool eventually(Predicate happened, std::chrono::seconds limit = std::chrono::seconds(60)) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (!happened()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    ::usleep(10000);
+  }
+  return true;
+}
+
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p);
   std::stringstream ss;
