@@ -26,15 +26,16 @@ std::string paper(double v, int prec) {
 int report_command(const std::filesystem::path& file) {
   std::unique_ptr<Db> db = open_existing_or_log(file);
   if (!db) return kExitError;
-  Statement q(*db,
-              "SELECT v.study, v.label, v.system, v.rate, v.phi_c, v.phi_c_width, v.z_c, v.z_c_se,"
-              " v.alpha, v.alpha_se, v.beta, v.beta_se, p.force_law, p.friction, v.phi_c_fit,"
-              " v.phi_c_fit_se, v.n_points, v.rate_unit, v.version,"
-              " (SELECT COUNT(DISTINCT a.worker_sha) FROM job_uses u JOIN results r"
-              "  ON r.job_id=u.job_id JOIN attempts a ON a.id=r.attempt_id"
-              "  WHERE u.history_id=v.history_id) FROM v_table v JOIN v_phi_c p ON "
-              "p.history_id=v.history_id"
-              " ORDER BY v.study, v.history_id");
+  Statement q(
+      *db,
+      "SELECT v.study, v.label, v.system, v.rate, v.phi_c, v.phi_c_width, v.z_c, v.z_c_se,"
+      " v.alpha, v.alpha_se, v.beta, v.beta_se, p.force_law, p.friction, v.phi_c_fit,"
+      " v.phi_c_fit_se, v.n_points, v.rate_unit, v.version,"
+      " (SELECT COUNT(DISTINCT a.worker_sha) FROM job_uses u JOIN results r"
+      "  ON r.job_id=u.job_id JOIN attempts a ON a.id=r.attempt_id"
+      "  WHERE u.history_id=v.history_id), v.contradictions FROM v_table v JOIN v_phi_c p ON "
+      "p.history_id=v.history_id"
+      " ORDER BY v.study, v.history_id");
   std::cout
       << "Measured (paper's Table I in parentheses). phi_c: bisection (final bracket width);\n"
          "phi_c fit, Z_c, alpha, beta: joint power-law fit with phi_c free.\n\n";
@@ -66,7 +67,8 @@ int report_command(const std::filesystem::path& file) {
         cell(q.opt_real(8), q.opt_real(9), 2), pr ? paper(pr->alpha, 2) : "",
         cell(q.opt_real(10), q.opt_real(11), 2), pr ? paper(pr->beta, 2) : "");
     std::cout << fmt::format(
-        "    {} [{} v{}]{}\n", q.text(1), q.text(0), q.int64(18),
+        "    {} [{} v{}]{}{}\n", q.text(1), q.text(0), q.int64(18),
+        q.int64(20) > 0 ? fmt::format("  CONTRADICTIONS: {}", q.int64(20)) : "",
         q.int64(19) > 1 ? fmt::format("  MIXED BUILDS: {} worker binaries", q.int64(19)) : "");
   }
   return kExitOk;

@@ -66,7 +66,9 @@ int status_command(const std::filesystem::path& file) {
         // Results of one history that came from different worker binaries.
         " (SELECT COUNT(DISTINCT a.worker_sha) FROM job_uses u JOIN results r"
         "  ON r.job_id=u.job_id JOIN attempts a ON a.id=r.attempt_id"
-        "  WHERE u.history_id=v.history_id)"
+        "  WHERE u.history_id=v.history_id),"
+        " (SELECT COUNT(*) FROM events e WHERE e.kind='history.contradiction'"
+        "  AND json_extract(e.detail, '$.history')=v.history_id)"
         " FROM v_phi_c v JOIN studies s ON s.name=v.study AND s.version=v.version"
         " JOIN histories hs ON hs.id=v.history_id"
         " WHERE s.id=? ORDER BY v.history_id");
@@ -88,6 +90,11 @@ int status_command(const std::filesystem::path& file) {
           b.opt_real(12).value_or(0.0), b.opt_int64(13).value_or(0),
           b.int64(14) ? fmt::format(", {} job(s) reused from an earlier version", b.int64(14))
                       : "");
+      if (b.int64(16) > 0)
+        std::cout << fmt::format(
+            "      CONTRADICTIONS: {} packing(s) above phi_c relaxed unjammed (left out of the "
+            "fit; events history.contradiction)\n",
+            b.int64(16));
       if (b.int64(15) > 1)
         std::cout << fmt::format(
             "      MIXED BUILDS: its results come from {} different worker binaries "

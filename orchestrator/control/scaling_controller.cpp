@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
+
 #include "logic/bisection.hpp"
 #include "logic/power_law_fit.hpp"
 #include "study/job_builder.hpp"
@@ -89,7 +91,20 @@ void ScalingController::fit(Store& store, std::int64_t stage_id, std::int64_t hi
   while (q.step()) {
     auto cls = q.opt_text(4);
     auto p = q.opt_real(2);
-    if (!bis->bisection.jammed.is_jammed(cls, p) || q.is_null(1) || q.is_null(3)) continue;
+    if (!bis->bisection.jammed.is_jammed(cls, p)) {
+      // Unjammed above phi_c: it contradicts the bracket. Left out of the fit, but recorded,
+      // so that status, report and v_table count it (near phi_c jamming is probabilistic).
+      store.event("history.contradiction",
+                  {{"history", history_id},
+                   {"label", label},
+                   {"phi", q.opt_real(1).value_or(NAN)},
+                   {"phi_c", phi_c},
+                   {"classification", cls.value_or("")},
+                   {"pressure", p.value_or(NAN)}},
+                  {.study = ctx_.study_id, .job = q.int64(0)});
+      continue;
+    }
+    if (q.is_null(1) || q.is_null(3)) continue;
     pts.push_back({q.real(1), q.real(2), q.real(3)});
     used.push_back({q.real(1), q.real(2), q.real(3), q.int64(0)});
   }

@@ -19,7 +19,12 @@ case "$phi" in
   0.67) sleep 600 ;;
 esac
 sleep "${FAKE_WORKER_SLEEP:-0.2}"
-if awk "BEGIN { exit !($phi > 0.64) }"; then
+# FAKE_WORKER_UNJAMMED="A B": packings with A < phi < B relax unjammed (a contradiction
+# when they lie above phi_c).
+unj_lo=${FAKE_WORKER_UNJAMMED%% *}; unj_hi=${FAKE_WORKER_UNJAMMED##* }
+if [ -n "$FAKE_WORKER_UNJAMMED" ] && awk "BEGIN { exit !($phi > $unj_lo && $phi < $unj_hi) }"; then
+  cls=unjammed; p=0; z=2
+elif awk "BEGIN { exit !($phi > 0.64) }"; then
   cls=jammed; p=$(awk "BEGIN { print 1e4 * ($phi - 0.64) }"); z=6.5
 else
   cls=unjammed; p=0; z=2

@@ -349,6 +349,37 @@ TEST(Cli, WorkersRunFromACopySoARebuildNeitherCrashesNorMixesSilently) {
       << slurp(dir / "rep");
 }
 
+// An unjammed packing above phi_c is left out of the fit but recorded, and counted in status,
+// report and v_table.
+TEST(Cli, ContradictingPackingsAreRecordedAndCounted) {
+  TempDir dir;
+  std::ofstream(dir / "c.json") << R"({"name": "c", "seed": 1,
+    "base": {"scene": {"n": 10}, "protocol": {}},
+    "stages": [{"name": "phi_c", "kind": "bisection", "lo": 0.60, "hi": 0.70, "tolerance": 0.004,
+                "max_probes": 8},
+               {"name": "scaling", "kind": "scaling", "bisection": "phi_c",
+                "dphi": [0.005, 0.01, 0.02, 0.03], "min_points": 3}]})";
+  const std::string db = (dir / "c.db").string();
+  ::setenv("FAKE_WORKER_UNJAMMED", "0.655 0.665", 1);
+  const int rc =
+      run({jamlab(), "run", (dir / "c.json").string(), "--db", db, "--worker", fake_worker()},
+          dir / "run");
+  ::unsetenv("FAKE_WORKER_UNJAMMED");
+  ASSERT_EQ(rc, 0) << slurp(dir / "run");
+  EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM events WHERE kind = 'history.contradiction'"), 1);
+  EXPECT_EQ(scalar(db, "SELECT contradictions FROM v_table"), 1);
+  // The fit used the jammed packings only.
+  EXPECT_EQ(scalar(db,
+                   "SELECT COUNT(*) FROM results WHERE classification = 'unjammed'"
+                   " AND phi > 0.65"),
+            1);
+  ASSERT_EQ(run({jamlab(), "status", "--db", db}, dir / "st"), 0);
+  EXPECT_NE(slurp(dir / "st").find("CONTRADICTIONS: 1 packing(s) above phi_c"), std::string::npos)
+      << slurp(dir / "st");
+  ASSERT_EQ(run({jamlab(), "report", "--db", db}, dir / "rep"), 0);
+  EXPECT_NE(slurp(dir / "rep").find("CONTRADICTIONS: 1"), std::string::npos) << slurp(dir / "rep");
+}
+
 // A session left open by a jamlab that died: status must not show it as alive.
 TEST(Cli, StatusTellsADeadOrStaleOrchestratorFromALiveOne) {
   TempDir dir;
