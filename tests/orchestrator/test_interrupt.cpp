@@ -26,11 +26,11 @@ std::string jamlab() {
   return (test::bin_dir() / "jamlab").string();
 }
 
-// One slow compression: seconds of work to interrupt.
+// One slow compression: seconds of work to interrupt while it compresses.
 const char* kOneJob = R"({
   "name": "one", "seed": 4,
   "base": {"scene": {"n": 400, "material": "silicone_droplets", "seed": 8},
-           "protocol": {"rate": 0.0004, "relax": {"window": 2000, "max_steps": 20000}}},
+           "protocol": {"rate": 0.0002, "relax": {"window": 2000, "max_steps": 20000}}},
   "stages": [{"name": "grid", "kind": "grid", "axes": {"protocol.phi": [0.62]}}]
 })";
 
@@ -63,9 +63,13 @@ pid_t start_and_wait_for_steps(const fs::path& study, const fs::path& db, const 
     try {
       const auto a = attempts(db);
       if (a.empty() || a[0].state != "running") continue;
+      // Mid-compression ("beat K step S phi X phase P"): a checkpoint there resumes bit for
+      // bit; one taken while relaxing restarts the relaxation's pressure window.
       const std::string beat = slurp(fs::path(a[0].work_dir) / "heartbeat");
-      const auto at = beat.find(" step ");
-      if (at != std::string::npos && std::stoll(beat.substr(at + 6)) > 2000) return pid;
+      const auto at = beat.find(" step "), ph = beat.find(" phi ");
+      if (at != std::string::npos && ph != std::string::npos &&
+          std::stoll(beat.substr(at + 6)) > 2000 && std::stod(beat.substr(ph + 5)) < 0.45)
+        return pid;
     } catch (const std::exception&) {  // tables not there yet, heartbeat being rewritten
     }
   }
