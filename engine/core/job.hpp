@@ -1,6 +1,6 @@
 #pragma once
 // A job: one compress-and-relax (or fixed-step) run of one scene. Parsed strictly from JSON;
-// every field, its unit and its default are listed in the README ("Job reference").
+// every field, its unit and its default are listed in docs/job-reference.md.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>

@@ -65,7 +65,7 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
           __builtin_prefetch(&p.omega[ahead]);
           if (ahead < own_end) __builtin_prefetch(&torque[ahead], 1);
           // The arithmetic reads a batch's springs by gathers, all at once; fetching them 64
-          // pairs (24 lines) ahead gained 10-18% at 1e5 and 1e6 (README, Speed).
+          // pairs (24 lines) ahead gained 10-18% at 1e5 and 1e6 (docs/performance.md).
           __builtin_prefetch(&spring[std::min(k + 64, last_pair)], 1);
         }
       }
@@ -101,7 +101,7 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
 // is gathered: its position, radius, velocities, and its force and torque lines for the scatter's
 // writes) and the spring of pair k + 64. The hardware cannot guess these indirect loads once the
 // arrays are out of cache (1e6, interleaved: 6.6-7.0 M to 9.1-9.8 M particle-steps/s), while in
-// cache the extra loads cost up to a quarter (1e3: 15.7 M to 11.9 M). README, Speed.
+// cache the extra loads cost up to a quarter (1e3: 15.7 M to 11.9 M). docs/performance.md.
 constexpr std::size_t kPrefetchFrom = 50000;
 
 // accumulate_rows, with the prefetch from kPrefetchFrom particles on.

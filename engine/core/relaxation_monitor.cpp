@@ -30,7 +30,7 @@ RelaxationMonitor::Verdict RelaxationMonitor::observe(double pressure, double ki
     if (samples_.size() > samples_per_window_) samples_.pop_front();
     if (pressure > spec_.pressure_floor && spread() <= spec_.tolerance) return Verdict::kJammed;
     // Not during the first window: a network still settling after the compression can fail
-    // the count while it finds its contacts (README, Speed: a frictionless Hertz probe at
+    // the count while it finds its contacts (docs/performance.md: a frictionless Hertz probe at
     // N = 512 that jams after 754,018 steps was stopped at 21,018 when this window counted).
     if (spec_.stop_on_creep && hypostatic && steps_ > spec_.window) {
       hypostatic_samples_ = hypostatic() ? hypostatic_samples_ + 1 : 0;

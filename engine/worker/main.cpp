@@ -47,7 +47,7 @@ nlohmann::json raw_job(const std::string& path) {
 int run_command(const std::string& job_path, const std::string& out_dir, int threads) {
   using namespace jamlab;
   // The worker's own time from here to its result, measurements and files included, so that
-  // the orchestrator's overhead can be told apart from the workers' (README, Speed).
+  // the orchestrator's overhead can be told apart from the workers' (docs/performance.md).
   const auto process_start = std::chrono::steady_clock::now();
   std::filesystem::create_directories(out_dir);
   JobSpec job;

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
           "INT>=1"));
   run_cmd->add_option("--executor", run.executor, "local, slurm or dry-run")
       ->check(CLI::IsMember({"local", "slurm", "dry-run"}));
-  // Slurm: each overrides the study's execution.slurm (README, Running on Slurm).
+  // Slurm: each overrides the study's execution.slurm (docs/slurm.md).
   run_cmd->add_option("--partition", run.slurm.partition, "Slurm partition (sbatch --partition)");
   run_cmd->add_option("--time-limit", run.slurm.time_limit,
                       "Slurm time limit per attempt (sbatch --time, e.g. 2:00:00)");

@@ -45,7 +45,7 @@ std::string read_file(const std::string& path);
 void write_file(const std::string& path, const std::string& bytes);
 
 // How many times the default executions to run: 10 with JAMLAB_RELIABILITY_LONG=1 (the long
-// reliability run, README), else 1.
+// reliability run, docs/reliability.md), else 1.
 int fuzz_scale();
 
 // tests/fuzz/corpus under the source tree (JAMLAB_SOURCE_DIR).

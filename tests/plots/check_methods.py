@@ -4,7 +4,7 @@ a fresh database, plot it, and check, from the database with the standard librar
 
   - every history is paired: the same overrides but for protocol.relax.method;
   - every bisection converged to its tolerance;
-  - in every pair FIRE spent fewer relaxation steps than damped MD (README: 4.7 to 18 times
+  - in every pair FIRE spent fewer relaxation steps than damped MD (docs/performance.md: 4.7 to 18 times
     fewer when measured), and the two phi_c differ by less than 0.02 (the same packings);
   - far above phi_c (phi = 0.68) both methods find the same jammed state within 0.3 in Z and
     a factor 1.5 in pressure;

@@ -1,6 +1,6 @@
 # Reliability suite (label reliability): jamlab under SIGKILL, faulty workers, storage faults,
 # concurrent readers, numerical blow-ups, bad input. The fast part runs in tools/test;
-# JAMLAB_RELIABILITY_LONG=1 makes it the long part (README, Reliability).
+# JAMLAB_RELIABILITY_LONG=1 makes it the long part (docs/reliability.md).
 jamlab_add_test(reliability_tests LABEL reliability
   SOURCES kill_test.cpp worker_faults_test.cpp storage_test.cpp numerical_test.cpp
           invalid_input_test.cpp

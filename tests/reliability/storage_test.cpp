@@ -1,7 +1,7 @@
 // Storage faults and concurrent readers: a sqlite3 reader holding a read transaction for the
 // whole run, a read-only runs directory, a full disk (a 2 MB tmpfs), a database written by a
 // newer schema and a study changed under an existing database. Where the test cannot mount a
-// tmpfs (no privilege in a container) it is skipped with the reason; README, Reliability,
+// tmpfs (no privilege in a container) it is skipped with the reason; docs/reliability.md,
 // describes the same test by hand.
 #include <gtest/gtest.h>
 #include <sys/mount.h>
@@ -129,7 +129,7 @@ TEST(Reliability, ReadOnlyRunsDirectoryIsAClearErrorAndResumable) {
   std::ofstream(dir / "study.json") << kGrid;
   fault_env("", "0.1");
   Tmpfs runs(dir / "runs", "size=8M");
-  if (!runs.ok()) GTEST_SKIP() << runs.why() << " (README, Reliability: the manual test)";
+  if (!runs.ok()) GTEST_SKIP() << runs.why() << " (docs/reliability.md: the manual test)";
   const fs::path db = dir / "ro.db";
   // A first run gets part of the way, then the directory turns read-only.
   pid_t pid = spawn(run_cmd(dir, db, dir / "runs"), dir / "log1");
@@ -171,7 +171,7 @@ TEST(Reliability, FullDiskStopsTheRunCleanlyAndItResumes) {
   // The reference, on an ordinary disk.
   ASSERT_EQ(run(run_cmd(dir, dir / "ref.db"), dir / "ref.log"), 0) << slurp(dir / "ref.log");
   Tmpfs disk(dir / "disk", "size=2M");
-  if (!disk.ok()) GTEST_SKIP() << disk.why() << " (README, Reliability: the manual test)";
+  if (!disk.ok()) GTEST_SKIP() << disk.why() << " (docs/reliability.md: the manual test)";
   // Database and runs both on the small disk, as on a real full disk.
   const fs::path db = dir / "disk/full.db";
   pid_t pid = spawn(run_cmd(dir, db), dir / "log1");

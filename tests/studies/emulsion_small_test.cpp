@@ -2,7 +2,7 @@
 // end to end by the real binaries: phi_c must fall in the finite-size range of random close
 // packing, 0.63 to 0.65, and Z_c within 0.3 of the isostatic 6, for both compression rates.
 // About 20 minutes on 2 cores, so ctest label `slow`, which tools/test leaves out unless
-// JAMLAB_SLOW_TESTS=1 (see README, Tests). JAMLAB_STUDY_JOBS sets --jobs (default 2).
+// JAMLAB_SLOW_TESTS=1 (README, Set-up and tests). JAMLAB_STUDY_JOBS sets --jobs (default 2).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <spawn.h>

@@ -12,7 +12,7 @@ from .common import history_colour, plt
 from .data import bracket_packings
 
 METHOD = "protocol.relax.method"
-DEFAULT_METHOD = "damped_md"  # the engine's default (README, protocol fields)
+DEFAULT_METHOD = "damped_md"  # the engine's default (docs/job-reference.md, protocol)
 MARKERS = {"damped_md": "o", "fire": "s"}
 
 
