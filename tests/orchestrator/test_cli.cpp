@@ -249,17 +249,20 @@ TEST(Cli, JobsShowRetryAndCleanAsTheirHelpSays) {
   EXPECT_TRUE(fs::exists(old_dir / "result.json"));
 }
 
+// A one-bisection study for the fake worker (jammed above 0.64), at this tolerance.
+void write_bisection_study(const fs::path& file, const std::string& name, double tolerance) {
+  std::ofstream(file) << R"({"name": ")" << name << R"(", "seed": 1,
+    "base": {"scene": {"n": 10}, "protocol": {}},
+    "stages": [{"name": "phi_c", "kind": "bisection", "lo": 0.60, "hi": 0.70,
+                "tolerance": )"
+                      << tolerance << R"(, "max_probes": 8}]})";
+}
+
 // Two versions of one study: report labels each row with its version, and status does not
 // count the reused jobs' time, which the first version spent, as the second's.
 TEST(Cli, TwoVersionsOfAStudyAreToldApart) {
   TempDir dir;
-  auto write = [&](double tolerance) {
-    std::ofstream(dir / "b.json") << R"({"name": "bis", "seed": 1,
-      "base": {"scene": {"n": 10}, "protocol": {}},
-      "stages": [{"name": "phi_c", "kind": "bisection", "lo": 0.60, "hi": 0.70,
-                  "tolerance": )" << tolerance
-                                  << R"(, "max_probes": 8}]})";
-  };
+  auto write = [&](double tolerance) { write_bisection_study(dir / "b.json", "bis", tolerance); };
   const std::string db = (dir / "b.db").string();
   std::vector<std::string> cmd = {jamlab(),   "run",        (dir / "b.json").string(), "--db", db,
                                   "--worker", fake_worker()};
@@ -321,13 +324,7 @@ TEST(Cli, WorkersRunFromACopySoARebuildNeitherCrashesNorMixesSilently) {
 
   // A bisection continued by a second version with another build: flagged.
   fs::copy_file(fake_worker(), worker, fs::copy_options::overwrite_existing);
-  auto bisection = [&](double tolerance) {
-    std::ofstream(dir / "b.json") << R"({"name": "b", "seed": 1,
-      "base": {"scene": {"n": 10}, "protocol": {}},
-      "stages": [{"name": "phi_c", "kind": "bisection", "lo": 0.60, "hi": 0.70,
-                  "tolerance": )" << tolerance
-                                  << R"(, "max_probes": 8}]})";
-  };
+  auto bisection = [&](double tolerance) { write_bisection_study(dir / "b.json", "b", tolerance); };
   const std::string bdb = (dir / "b.db").string();
   bisection(0.02);
   ASSERT_EQ(
