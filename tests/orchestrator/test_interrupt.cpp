@@ -54,23 +54,28 @@ std::vector<Attempt> attempts(const fs::path& db) {
 }
 
 // Starts the study and waits until its worker has stepped for a while; returns jamlab's pid.
+// It watches the attempt's heartbeat file, not the database: a reader opening the database
+// while jamlab creates it can make jamlab's own open fail as "database is locked".
 pid_t start_and_wait_for_steps(const fs::path& study, const fs::path& db, const fs::path& log) {
   const pid_t pid = spawn({jamlab(), "run", study.string(), "--db", db.string()}, log);
+  const fs::path runs = db.parent_path() / (db.stem().string() + "-runs");
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (!fs::exists(db)) continue;
-    try {
-      const auto a = attempts(db);
-      if (a.empty() || a[0].state != "running") continue;
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(runs, ec);
+         !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      if (it->path().filename() != "heartbeat") continue;
       // Mid-compression ("beat K step S phi X phase P"): a checkpoint there resumes bit for
       // bit; one taken while relaxing restarts the relaxation's pressure window.
-      const std::string beat = slurp(fs::path(a[0].work_dir) / "heartbeat");
+      const std::string beat = slurp(it->path());
       const auto at = beat.find(" step "), ph = beat.find(" phi ");
-      if (at != std::string::npos && ph != std::string::npos &&
-          std::stoll(beat.substr(at + 6)) > 2000 && std::stod(beat.substr(ph + 5)) < 0.45)
-        return pid;
-    } catch (const std::exception&) {  // tables not there yet, heartbeat being rewritten
+      try {
+        if (at != std::string::npos && ph != std::string::npos &&
+            std::stoll(beat.substr(at + 6)) > 2000 && std::stod(beat.substr(ph + 5)) < 0.45)
+          return pid;
+      } catch (const std::exception&) {  // the heartbeat being rewritten
+      }
     }
   }
   return pid;
