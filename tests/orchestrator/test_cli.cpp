@@ -319,7 +319,8 @@ TEST(Cli, WorkersRunFromACopySoARebuildNeitherCrashesNorMixesSilently) {
   EXPECT_EQ(scalar(db, "SELECT COUNT(DISTINCT worker_sha) FROM attempts"), 1);
   EXPECT_EQ(scalar(db, "SELECT COUNT(*) FROM attempts WHERE worker_sha IS NULL"), 0);
   int copies = 0;
-  for (const auto& e : fs::directory_iterator(dir / "g-bin")) copies += 1, (void)e;
+  for (const auto& e : fs::directory_iterator(dir / "g-bin"))
+    copies += e.path().filename().string().rfind("jamlab-worker-", 0) == 0;
   EXPECT_EQ(copies, 1);
 
   // A bisection continued by a second version with another build: flagged.
