@@ -15,6 +15,10 @@ add_library(jamlab_orch STATIC
   study/job_builder.cpp
   logic/bisection.cpp
   logic/power_law_fit.cpp
+  logic/seed_statistics.cpp
+  logic/jamming_probability.cpp
+  logic/fit_bootstrap.cpp
+  logic/fit_quality.cpp
   exec/local_executor.cpp
   exec/spare_worker.cpp
   exec/spawn_in_group.cpp
@@ -33,10 +37,12 @@ add_library(jamlab_orch STATIC
   store/study_registry.cpp
   store/job_store.cpp
   store/result_ingest.cpp
+  store/analysis_store.cpp
   control/grid_controller.cpp
   control/bisection_controller.cpp
   control/scaling_controller.cpp
   control/make_controllers.cpp
+  control/ensemble_analysis.cpp
   sched/progress.cpp
   sched/build_info.cpp
   sched/scheduler.cpp

@@ -1,4 +1,5 @@
 #include "control/bisection_controller.hpp"
+#include "control/ensemble_analysis.hpp"
 #include "control/grid_controller.hpp"
 #include "control/scaling_controller.hpp"
 
@@ -15,6 +16,8 @@ std::vector<std::unique_ptr<StageController>> make_controllers(const StudyContex
       if (s.kind == "bisection") out.push_back(std::make_unique<BisectionController>(ctx, s));
       if (s.kind == "scaling") out.push_back(std::make_unique<ScalingController>(ctx, s));
     }
+  // Last: it reads what the stages above wrote in this pass.
+  out.push_back(std::make_unique<EnsembleAnalysis>(ctx));
   return out;
 }
 

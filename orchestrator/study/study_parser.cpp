@@ -160,6 +160,28 @@ std::vector<json> combinations(Checker& c, const json& stage, const std::string&
       }
     }
   }
+  // `seeds: K` is the seed axis [1, ..., K] written short: K independent random starts per
+  // history, which the report averages into phi_c +- its error (docs/statistics.md).
+  if (stage.contains("seeds")) {
+    if (auto k = c.integer(stage, path, "seeds", false, 1)) {
+      bool clash = false;
+      for (const auto& o : combos) clash = clash || o.contains("scene.seed");
+      if (clash) {
+        c.fail(path + ".seeds", stage["seeds"],
+               "a scene.seed axis or case sets the seed already; give one or the other");
+      } else {
+        any = true;
+        std::vector<json> next;
+        for (const auto& base : combos)
+          for (std::int64_t seed = 1; seed <= *k; ++seed) {
+            json o = base;
+            o["scene.seed"] = seed;
+            next.push_back(o);
+          }
+        combos = std::move(next);
+      }
+    }
+  }
   return combos;
 }
 
@@ -289,7 +311,7 @@ Study parse_study(const json& j) {
       stage.kind = *kind;
       bool any = false;
       if (stage.kind == "grid") {
-        c.keys(st, p, {"name", "kind", "axes", "cases", "replicas"});
+        c.keys(st, p, {"name", "kind", "axes", "cases", "seeds", "replicas"});
         stage.combinations = combinations(c, st, p, any);
         if (!any && !st.contains("axes") && !st.contains("cases"))
           c.fail(p, "a grid needs axes or cases (an empty grid runs nothing)");
@@ -297,7 +319,7 @@ Study parse_study(const json& j) {
           stage.grid.replicas = static_cast<int>(*v);
       } else if (stage.kind == "bisection") {
         c.keys(st, p,
-               {"name", "kind", "axes", "cases", "lo", "hi", "tolerance", "max_probes",
+               {"name", "kind", "axes", "cases", "seeds", "lo", "hi", "tolerance", "max_probes",
                 "probes_per_round", "verify_bracket", "branching", "jammed"});
         stage.combinations = combinations(c, st, p, any);
         for (const auto& combo : stage.combinations)

@@ -7,6 +7,7 @@
 
 #include "db/migrations.hpp"
 #include "exec/dry_run_executor.hpp"
+#include "logic/seed_statistics.hpp"
 #include "sched/scheduler.hpp"
 #include "study/study_parser.hpp"
 #include "test_support.hpp"
@@ -250,6 +251,78 @@ TEST(Scheduler, NonMonotoneAnswerIsRecorded) {
   EXPECT_GE(h.scalar("SELECT anomalies FROM bisections"), 1);
   EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM bisection_probes WHERE anomaly=1"), 2);
   EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM events WHERE kind='bisection.anomaly'"), 1);
+}
+
+// Fake physics whose phi_c moves with the seed: 0.597, 0.600, 0.603 for seeds 1, 2, 3.
+FakeOutcome seed_dependent(const json& j, int attempt) {
+  auto o = test::fake_ok(j, attempt);
+  double pc = 0.597 + 0.003 * (j["scene"]["seed"].get<int>() - 1);
+  double phi = j["protocol"]["phi"], d = phi - pc;
+  bool jammed = d > 0;
+  (*o.result)["classification"] = jammed ? "jammed" : "unjammed";
+  (*o.result)["pressure"] = jammed ? 2.0e4 * std::pow(d, 1.25) : 0.0;
+  (*o.result)["z"] = jammed ? 6.0 + 8.0 * std::pow(d, 0.5) : 2.0;
+  return o;
+}
+
+TEST(Scheduler, SeedsFormOneEnsembleWithAnErrorBar) {
+  json s = test::small_study();
+  s["base"]["scene"]["force_law"] = "hertz_mindlin";
+  s["stages"][0].erase("axes");
+  s["stages"][0]["seeds"] = 3;
+  s["stages"][0]["tolerance"] = 0.001;
+  s["stages"][0]["max_probes"] = 12;
+  Harness h(s);
+  FakeExecutor exec(seed_dependent);
+  h.run(exec);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM v_phi_c WHERE status='converged'"), 3);
+  ASSERT_EQ(h.scalar("SELECT COUNT(*) FROM ensembles"), 1);
+  Statement e(*h.db,
+              "SELECT n_seeds, phi_c_mean, phi_c_sd, phi_c_ci68, phi_half, window_width,"
+              " (SELECT AVG(phi_c) FROM v_phi_c), json_array_length(seeds), label, z_c,"
+              " z_c_lo, z_c_hi, boot_replicates, contradictions FROM v_ensembles");
+  ASSERT_TRUE(e.step());
+  EXPECT_EQ(e.int64(0), 3);
+  EXPECT_NEAR(e.real(1), e.real(6), 1e-12);  // the mean of the seeds' own phi_c
+  EXPECT_NEAR(e.real(1), 0.600, 0.001);
+  EXPECT_NEAR(e.real(2), 0.003, 0.001);  // the planted spread, to the bisection tolerance
+  EXPECT_NEAR(e.real(3), student_t_quantile(0.841344746, 2) * e.real(2) / std::sqrt(3.0), 1e-12);
+  EXPECT_NEAR(e.real(4), 0.600, 0.003);
+  EXPECT_GT(e.real(5), 0);
+  EXPECT_EQ(e.int64(7), 3);
+  EXPECT_EQ(e.text(8).find("seed="), std::string::npos) << e.text(8);
+  EXPECT_NEAR(e.real(9), 6.0, 0.2);  // pooled Z_c, each seed about its own phi_c
+  EXPECT_LE(e.real(10), e.real(9));
+  EXPECT_GE(e.real(11), e.real(9));
+  EXPECT_GT(e.int64(12), 100);
+  EXPECT_EQ(e.int64(13), 0);
+  // Every history's fits carry a verdict and an interval; v_table carries the ensemble.
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM fits WHERE quality IS NULL"), 0);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM v_table WHERE n_seeds=3 AND phi_c_se > 0"), 3);
+  // A rerun finds nothing changed and leaves the estimates as they were.
+  std::string before = h.text("SELECT updated_at || fingerprint FROM ensembles");
+  h.run(exec);
+  EXPECT_EQ(h.text("SELECT updated_at || fingerprint FROM ensembles"), before);
+}
+
+TEST(Scheduler, ContradictionsCountInTheEnsemble) {
+  json s = test::small_study();
+  s["base"]["scene"]["force_law"] = "hertz_mindlin";
+  s["stages"][0].erase("axes");
+  s["stages"][0]["seeds"] = 2;
+  Harness h(s);
+  FakeExecutor exec([](const json& j, int a) {
+    auto o = seed_dependent(j, a);
+    double phi = j["protocol"]["phi"];
+    if (j["scene"]["seed"] == 1 && phi > 0.635 && phi < 0.66)  // an unjammed scaling packing
+      (*o.result)["classification"] = "unjammed", (*o.result)["pressure"] = 0.0;
+    return o;
+  });
+  h.run(exec);
+  EXPECT_GE(h.scalar("SELECT COUNT(*) FROM events WHERE kind='history.contradiction'"), 1);
+  EXPECT_EQ(h.scalar("SELECT contradictions FROM ensembles"),
+            h.scalar("SELECT SUM(contradictions) FROM v_table"));
+  EXPECT_GE(h.scalar("SELECT contradictions FROM ensembles"), 1);
 }
 
 TEST(Scheduler, PressureThresholdCriterion) {

@@ -72,6 +72,30 @@ TEST(StudyValidation, SlurmOptions) {
   expect_problem(s, {"execution.slurm.sbatch_args[1]", "expected a string"});
 }
 
+TEST(StudyValidation, SeedsIsTheSeedAxisWrittenShort) {
+  json s = valid();
+  s["stages"][1]["seeds"] = 3;
+  s["stages"][1]["axes"] = {{"protocol.rate", {0.01, 0.1}}};
+  Study st = parse_study(s);
+  ASSERT_EQ(st.stages[1].combinations.size(), 6u);
+  EXPECT_EQ(st.stages[1].combinations[0], json({{"protocol.rate", 0.01}, {"scene.seed", 1}}));
+  EXPECT_EQ(st.stages[1].combinations[5], json({{"protocol.rate", 0.1}, {"scene.seed", 3}}));
+  // The same histories as the axis written out, so the same jobs.
+  json t = valid();
+  t["stages"][1]["axes"] = {{"protocol.rate", {0.01, 0.1}}, {"scene.seed", {1, 2, 3}}};
+  EXPECT_EQ(parse_study(t).stages[1].combinations, st.stages[1].combinations);
+}
+
+TEST(StudyValidation, SeedsAndASeedAxisClash) {
+  json s = valid();
+  s["stages"][1]["seeds"] = 2;
+  s["stages"][1]["axes"] = {{"scene.seed", {1, 2}}};
+  expect_problem(s, {"stages[1].seeds", "scene.seed axis"});
+  json z = valid();
+  z["stages"][1]["seeds"] = 0;
+  expect_problem(z, {"stages[1].seeds"});
+}
+
 TEST(StudyValidation, UnknownTopLevelKey) {
   json s = valid();
   s["stagez"] = 1;

@@ -30,3 +30,9 @@ add_test(NAME plots_bad_database
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_plot_errors.py
           --source ${CMAKE_SOURCE_DIR})
 set_tests_properties(plots_bad_database PROPERTIES LABELS unit TIMEOUT 120)
+
+# The phi_c(N) fit on a planted limit, and finite_size.png drawn from v_ensembles.
+add_test(NAME plots_finite_size_fit
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_finite_size.py
+          --source ${CMAKE_SOURCE_DIR})
+set_tests_properties(plots_finite_size_fit PROPERTIES LABELS unit TIMEOUT 120)

@@ -1,0 +1,173 @@
+#include "control/ensemble_analysis.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <map>
+#include <regex>
+
+#include "logic/fit_bootstrap.hpp"
+#include "logic/fit_quality.hpp"
+#include "logic/jamming_probability.hpp"
+#include "logic/seed_statistics.hpp"
+#include "store/analysis_store.hpp"
+#include "util/canonical_json.hpp"
+
+namespace jamlab::orch {
+namespace {
+
+bool held_on_bound(const FitRow& f) {
+  return f.message.rfind("phi_c held", 0) == 0;
+}
+
+// Bootstrap and verdict for one history's fits, once both are written.
+void assess_history(AnalysisStore& as, const HistoryEstimate& h) {
+  std::vector<FitRow> rows = as.fits(h.id);
+  if (rows.empty()) return;
+  bool pending = false;
+  for (const auto& r : rows) pending = pending || !r.assessed;
+  if (!pending) return;
+  std::optional<ScalingFit> free, fixed;
+  bool on_bound = false;
+  std::vector<ScalingPoint> points;
+  for (const auto& r : rows) {
+    if (r.mode == "free") free = r.fit, on_bound = held_on_bound(r);
+    if (r.mode == "fixed") fixed = r.fit;
+    if (points.empty()) points = r.points;
+  }
+  FitQuality q = assess_fits(free, fixed, h.lo, h.hi, on_bound);
+  const double phi_c = h.phi_c.value_or(h.lo);
+  for (const auto& r : rows) {
+    FitAssessment a;
+    a.quality = !(free && free->ok) && !(fixed && fixed->ok) ? "failed"
+                : q.ill_conditioned                          ? "ill-conditioned"
+                                                             : "consistent";
+    a.causes = q.causes;
+    if (r.fit.ok) {
+      ScalingFitter fitter = [&](const std::vector<ScalingPoint>& p) {
+        return r.mode == "fixed" ? fit_scaling(p, phi_c, phi_c) : fit_scaling_above(p, h.lo, phi_c);
+      };
+      a.boot = bootstrap_fit({r.points}, fitter, kBootstrapReplicates,
+                             static_cast<std::uint64_t>(h.id) * 2 + (r.mode == "free"));
+    }
+    as.set_fit_assessment(h.id, r.mode, a);
+  }
+  if (q.ill_conditioned) spdlog::warn("fit {}: {}", h.label, q.causes);
+}
+
+std::string fingerprint(const std::vector<HistoryEstimate>& members, AnalysisStore& as,
+                        std::vector<std::vector<PackingOutcome>>& probes,
+                        std::vector<std::vector<FitRow>>& fits) {
+  std::string s;
+  for (const auto& h : members) {
+    probes.push_back(as.probe_outcomes(h.id));
+    fits.push_back(as.fits(h.id));
+    s += fmt::format("{}:{}:{}:{}:{}:{};", h.id, h.status, h.phi_c.value_or(-1),
+                     probes.back().size(), fits.back().size(), h.contradictions);
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string ensemble_key(const nlohmann::json& history_spec) {
+  nlohmann::json j = history_spec;
+  if (j.contains("scene") && j["scene"].is_object()) j["scene"].erase("seed");
+  return canonical_dump(j);
+}
+
+std::string ensemble_label(const std::string& history_label) {
+  static const std::regex seed_word(R"((^|\s)seed=\S+)");
+  std::string s = std::regex_replace(history_label, seed_word, "");
+  return s.empty() ? "all" : s;
+}
+
+void EnsembleAnalysis::reconcile(Store& store) {
+  AnalysisStore as(store.db());
+  for (std::int64_t stage_id : as.bisection_stages(ctx_.study_id)) {
+    const std::string name = as.stage_name(stage_id);
+    const Stage* stage = ctx_.study->stage(name);
+    if (!stage) continue;
+    std::map<std::string, std::vector<HistoryEstimate>> groups;
+    for (auto& h : as.histories(stage_id)) {
+      if (h.status == "running") continue;
+      assess_history(as, h);
+      groups[ensemble_key(h.spec)].push_back(std::move(h));
+    }
+    for (const auto& [key, members] : groups) {
+      std::vector<std::vector<PackingOutcome>> probes;
+      std::vector<std::vector<FitRow>> fits;
+      EnsembleRow e;
+      e.stage_id = stage_id;
+      e.key = key;
+      e.fingerprint = fingerprint(members, as, probes, fits);
+      if (as.ensemble_fingerprint(stage_id, key) == e.fingerprint) continue;
+      e.label = ensemble_label(members.front().label);
+      e.seeds = nlohmann::json::array();
+      std::vector<double> phis;
+      std::vector<LabelledProbe> labelled;
+      for (std::size_t i = 0; i < members.size(); ++i) {
+        const auto& h = members[i];
+        e.members.push_back(h.id);
+        e.contradictions += h.contradictions;
+        nlohmann::json seed = h.spec.contains("scene")
+                                  ? h.spec["scene"].value("seed", nlohmann::json())
+                                  : nlohmann::json();
+        e.seeds.push_back({{"seed", seed},
+                           {"history_id", h.id},
+                           {"phi_c", h.phi_c ? nlohmann::json(*h.phi_c) : nlohmann::json()}});
+        if (h.phi_c) phis.push_back(*h.phi_c);
+        for (const auto& p : probes[i])
+          labelled.push_back({p.phi, p.jammed, static_cast<int>(h.id)});
+        for (const auto& r : as.scaling_results(h.id))
+          labelled.push_back({r.phi,
+                              stage->bisection.jammed.is_jammed(r.classification, r.pressure),
+                              static_cast<int>(h.id)});
+      }
+      SeedSummary ss = summarize_seeds(phis);
+      e.n_seeds = ss.n;
+      if (ss.n > 0) e.phi_c_mean = ss.mean;
+      if (ss.n > 1) e.phi_c_sd = ss.sd, e.phi_c_se = ss.se, e.phi_c_ci68 = ss.ci68;
+      e.n_probes = static_cast<int>(labelled.size());
+      JammingWindow w = fit_jamming_window(labelled, stage->bisection.tolerance);
+      e.window_message = w.message;
+      if (w.ok) {
+        e.phi_half = w.phi_half, e.phi_half_se = w.phi_half_se, e.phi_half_ci68 = w.phi_half_ci68;
+        e.window_width = w.width, e.window_unresolved = w.unresolved;
+      }
+      // Pooled scaling: each seed's packings about its own phi_c, fitted with phi_c fixed at
+      // the ensemble mean, resampled over seeds and then packings.
+      std::vector<std::vector<ScalingPoint>> groups_pts;
+      for (std::size_t i = 0; i < members.size(); ++i) {
+        if (!members[i].phi_c || !e.phi_c_mean) continue;
+        for (const auto& r : fits[i]) {
+          if (r.mode != "fixed" || r.points.empty()) continue;
+          std::vector<ScalingPoint> g;
+          for (auto p : r.points) {
+            p.phi = p.phi - *members[i].phi_c + *e.phi_c_mean;
+            g.push_back(p);
+          }
+          groups_pts.push_back(std::move(g));
+        }
+      }
+      if (!groups_pts.empty()) {
+        std::vector<ScalingPoint> all;
+        for (const auto& g : groups_pts) all.insert(all.end(), g.begin(), g.end());
+        const double pc = *e.phi_c_mean;
+        ScalingFitter fitter = [pc](const std::vector<ScalingPoint>& p) {
+          return fit_scaling(p, pc, pc);
+        };
+        ScalingFit f = fitter(all);
+        e.fit = f;
+        e.fit_status = f.ok ? "ok" : "failed";
+        e.fit_message = f.message;
+        if (f.ok)
+          e.boot = bootstrap_fit(groups_pts, fitter, kBootstrapReplicates,
+                                 static_cast<std::uint64_t>(members.front().id));
+      }
+      as.upsert_ensemble(e);
+    }
+  }
+}
+
+}  // namespace jamlab::orch

@@ -1,0 +1,213 @@
+#include "store/analysis_store.hpp"
+
+#include <cmath>
+
+#include "util/clock.hpp"
+
+namespace jamlab::orch {
+namespace {
+
+std::optional<double> ok_value(bool ok, double v) {
+  return ok && std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
+}
+
+}  // namespace
+
+std::vector<std::int64_t> AnalysisStore::bisection_stages(std::int64_t study_id) {
+  std::vector<std::int64_t> out;
+  Statement q(db_, "SELECT id FROM stages WHERE study_id=? AND kind='bisection' ORDER BY idx");
+  q.bind(1, study_id);
+  while (q.step()) out.push_back(q.int64(0));
+  return out;
+}
+
+std::optional<std::int64_t> AnalysisStore::scaling_stage_of(
+    std::int64_t study_id, const std::string& bisection_stage_name) {
+  Statement q(db_,
+              "SELECT id FROM stages WHERE study_id=? AND kind='scaling'"
+              " AND json_extract(spec, '$.bisection')=?");
+  q.bind(1, study_id).bind(2, bisection_stage_name);
+  if (!q.step()) return std::nullopt;
+  return q.int64(0);
+}
+
+std::string AnalysisStore::stage_name(std::int64_t stage_id) {
+  Statement q(db_, "SELECT name FROM stages WHERE id=?");
+  q.bind(1, stage_id);
+  return q.step() ? q.text(0) : "";
+}
+
+std::vector<HistoryEstimate> AnalysisStore::histories(std::int64_t bisection_stage_id) {
+  std::vector<HistoryEstimate> out;
+  Statement q(db_,
+              "SELECT h.id, h.label, h.spec, b.status, b.phi_c, b.lo, b.hi, b.anomalies"
+              " + (SELECT COUNT(*) FROM events e WHERE e.kind='history.contradiction'"
+              "    AND json_extract(e.detail, '$.history')=h.id)"
+              " FROM histories h JOIN bisections b ON b.history_id=h.id WHERE h.stage_id=?"
+              " ORDER BY h.id");
+  q.bind(1, bisection_stage_id);
+  while (q.step())
+    out.push_back({q.int64(0), q.text(1), nlohmann::json::parse(q.text(2)), q.text(3),
+                   q.opt_real(4), q.real(5), q.real(6), static_cast<int>(q.int64(7))});
+  return out;
+}
+
+std::vector<PackingOutcome> AnalysisStore::probe_outcomes(std::int64_t history_id) {
+  std::vector<PackingOutcome> out;
+  // One answer per phi: a probe re-run in a later round is the same packing.
+  Statement q(db_,
+              "SELECT p.phi, MAX(p.jammed) FROM bisection_probes p JOIN bisections b"
+              " ON b.id=p.bisection_id WHERE b.history_id=? AND p.jammed IS NOT NULL"
+              " GROUP BY p.phi ORDER BY p.phi");
+  q.bind(1, history_id);
+  while (q.step()) out.push_back({q.real(0), q.int64(1) != 0});
+  return out;
+}
+
+std::vector<AnalysisStore::ScalingResult> AnalysisStore::scaling_results(std::int64_t history_id) {
+  std::vector<ScalingResult> out;
+  Statement q(db_,
+              "SELECT DISTINCT r.job_id, r.phi, r.classification, r.pressure FROM job_uses u"
+              " JOIN results r ON r.job_id=u.job_id WHERE u.history_id=? AND u.role='scaling'"
+              " AND r.status IN ('converged', 'not_converged') AND r.phi IS NOT NULL"
+              " ORDER BY r.phi");
+  q.bind(1, history_id);
+  while (q.step()) out.push_back({q.real(1), q.opt_text(2), q.opt_real(3)});
+  return out;
+}
+
+std::vector<FitRow> AnalysisStore::fits(std::int64_t history_id) {
+  std::vector<FitRow> out;
+  Statement q(db_,
+              "SELECT mode, status, COALESCE(message, ''), phi_c, phi_c_se, z_c, z_c_se, alpha,"
+              " alpha_se, a, a_se, beta, beta_se, b, b_se, n_points, points, quality IS NOT NULL"
+              " FROM fits WHERE history_id=? ORDER BY mode");
+  q.bind(1, history_id);
+  while (q.step()) {
+    FitRow r;
+    r.mode = q.text(0);
+    r.status = q.text(1);
+    r.message = q.text(2);
+    auto v = [&](int c) { return q.opt_real(c).value_or(NAN); };
+    ScalingFit& f = r.fit;
+    f.ok = r.status == "ok";
+    f.message = r.message;
+    f.phi_c = v(3), f.phi_c_se = v(4), f.z_c = v(5), f.z_c_se = v(6), f.alpha = v(7);
+    f.alpha_se = v(8), f.a = v(9), f.a_se = v(10), f.beta = v(11), f.beta_se = v(12);
+    f.b = v(13), f.b_se = v(14), f.n = static_cast<int>(q.int64(15));
+    for (const auto& p : nlohmann::json::parse(q.text(16)))
+      r.points.push_back({p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>()});
+    r.assessed = q.int64(17) != 0;
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+void AnalysisStore::set_fit_assessment(std::int64_t history_id, const std::string& mode,
+                                       const FitAssessment& a) {
+  const BootstrapFit& b = a.boot;
+  bool ok = b.replicates > 0;
+  Statement(db_,
+            "UPDATE fits SET quality=?, quality_causes=?, boot_replicates=?, phi_c_lo=?,"
+            " phi_c_hi=?, z_c_lo=?, z_c_hi=?, alpha_lo=?, alpha_hi=?, beta_lo=?, beta_hi=?"
+            " WHERE history_id=? AND mode=?")
+      .bind(1, a.quality)
+      .bind(2, a.causes.empty() ? std::optional<std::string>() : a.causes)
+      .bind(3, b.replicates)
+      .bind(4, ok_value(ok && mode == "free", b.phi_c.lo))
+      .bind(5, ok_value(ok && mode == "free", b.phi_c.hi))
+      .bind(6, ok_value(ok, b.z_c.lo))
+      .bind(7, ok_value(ok, b.z_c.hi))
+      .bind(8, ok_value(ok, b.alpha.lo))
+      .bind(9, ok_value(ok, b.alpha.hi))
+      .bind(10, ok_value(ok, b.beta.lo))
+      .bind(11, ok_value(ok, b.beta.hi))
+      .bind(12, history_id)
+      .bind(13, mode)
+      .run();
+}
+
+std::optional<std::string> AnalysisStore::ensemble_fingerprint(std::int64_t stage_id,
+                                                               const std::string& key) {
+  Statement q(db_, "SELECT fingerprint FROM ensembles WHERE stage_id=? AND key=?");
+  q.bind(1, stage_id).bind(2, key);
+  if (!q.step()) return std::nullopt;
+  return q.text(0);
+}
+
+void AnalysisStore::upsert_ensemble(const EnsembleRow& e) {
+  const bool fit_ok = e.fit && e.fit->ok;
+  const bool boot_ok = fit_ok && e.boot.replicates > 0;
+  auto fv = [&](double v) { return ok_value(fit_ok, v); };
+  auto bv = [&](double v) { return ok_value(boot_ok, v); };
+  Statement(db_,
+            "INSERT INTO ensembles(stage_id, key, label, fingerprint, n_seeds, seeds, phi_c_mean,"
+            " phi_c_sd, phi_c_se, phi_c_ci68, phi_half, phi_half_se, phi_half_ci68, window_width,"
+            " window_unresolved, window_message, n_probes, fit_status, fit_message, z_c, z_c_se,"
+            " alpha, alpha_se, beta, beta_se, n_points, boot_replicates, z_c_lo, z_c_hi,"
+            " alpha_lo, alpha_hi, beta_lo, beta_hi, contradictions, updated_at)"
+            " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)"
+            " ON CONFLICT(stage_id, key) DO UPDATE SET label=excluded.label,"
+            " fingerprint=excluded.fingerprint, n_seeds=excluded.n_seeds, seeds=excluded.seeds,"
+            " phi_c_mean=excluded.phi_c_mean, phi_c_sd=excluded.phi_c_sd,"
+            " phi_c_se=excluded.phi_c_se, phi_c_ci68=excluded.phi_c_ci68,"
+            " phi_half=excluded.phi_half, phi_half_se=excluded.phi_half_se,"
+            " phi_half_ci68=excluded.phi_half_ci68, window_width=excluded.window_width,"
+            " window_unresolved=excluded.window_unresolved,"
+            " window_message=excluded.window_message, n_probes=excluded.n_probes,"
+            " fit_status=excluded.fit_status, fit_message=excluded.fit_message,"
+            " z_c=excluded.z_c, z_c_se=excluded.z_c_se, alpha=excluded.alpha,"
+            " alpha_se=excluded.alpha_se, beta=excluded.beta, beta_se=excluded.beta_se,"
+            " n_points=excluded.n_points, boot_replicates=excluded.boot_replicates,"
+            " z_c_lo=excluded.z_c_lo, z_c_hi=excluded.z_c_hi, alpha_lo=excluded.alpha_lo,"
+            " alpha_hi=excluded.alpha_hi, beta_lo=excluded.beta_lo, beta_hi=excluded.beta_hi,"
+            " contradictions=excluded.contradictions, updated_at=excluded.updated_at")
+      .bind(1, e.stage_id)
+      .bind(2, e.key)
+      .bind(3, e.label)
+      .bind(4, e.fingerprint)
+      .bind(5, e.n_seeds)
+      .bind(6, e.seeds.dump())
+      .bind(7, e.phi_c_mean)
+      .bind(8, e.phi_c_sd)
+      .bind(9, e.phi_c_se)
+      .bind(10, e.phi_c_ci68)
+      .bind(11, e.phi_half)
+      .bind(12, e.phi_half_se)
+      .bind(13, e.phi_half_ci68)
+      .bind(14, e.window_width)
+      .bind(15, e.window_unresolved ? 1 : 0)
+      .bind(16, e.window_message.empty() ? std::optional<std::string>() : e.window_message)
+      .bind(17, e.n_probes)
+      .bind(18, e.fit_status.empty() ? std::optional<std::string>() : e.fit_status)
+      .bind(19, e.fit_message.empty() ? std::optional<std::string>() : e.fit_message)
+      .bind(20, fv(e.fit ? e.fit->z_c : NAN))
+      .bind(21, fv(e.fit ? e.fit->z_c_se : NAN))
+      .bind(22, fv(e.fit ? e.fit->alpha : NAN))
+      .bind(23, fv(e.fit ? e.fit->alpha_se : NAN))
+      .bind(24, fv(e.fit ? e.fit->beta : NAN))
+      .bind(25, fv(e.fit ? e.fit->beta_se : NAN))
+      .bind(26, e.fit ? e.fit->n : 0)
+      .bind(27, e.boot.replicates)
+      .bind(28, bv(e.boot.z_c.lo))
+      .bind(29, bv(e.boot.z_c.hi))
+      .bind(30, bv(e.boot.alpha.lo))
+      .bind(31, bv(e.boot.alpha.hi))
+      .bind(32, bv(e.boot.beta.lo))
+      .bind(33, bv(e.boot.beta.hi))
+      .bind(34, e.contradictions)
+      .bind(35, now_iso())
+      .run();
+  Statement id(db_, "SELECT id FROM ensembles WHERE stage_id=? AND key=?");
+  id.bind(1, e.stage_id).bind(2, e.key);
+  id.step();
+  std::int64_t eid = id.int64(0);
+  Statement(db_, "DELETE FROM ensemble_members WHERE ensemble_id=?").bind(1, eid).run();
+  for (auto h : e.members)
+    Statement(db_, "INSERT INTO ensemble_members(ensemble_id, history_id) VALUES (?, ?)")
+        .bind(1, eid)
+        .bind(2, h)
+        .run();
+}
+
+}  // namespace jamlab::orch
