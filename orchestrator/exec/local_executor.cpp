@@ -147,8 +147,8 @@ std::string LocalExecutor::hang_check(Proc& p, double now) {
                      now - p.progressed, p.hang_s, beat.empty() ? "none" : beat);
 }
 
-LocalExecutor::LocalExecutor(std::filesystem::path worker, bool spares)
-    : worker_(std::move(worker)), spares_(spares) {}
+LocalExecutor::LocalExecutor(std::filesystem::path worker, bool spares, const Clock& clock)
+    : worker_(std::move(worker)), spares_(spares), clock_(clock) {}
 
 LocalExecutor::~LocalExecutor() {
   for (auto& [id, p] : procs_)
@@ -177,7 +177,7 @@ LaunchInfo LocalExecutor::launch(const LaunchRequest& r) {
     pid = spawn_worker(args, out, err);
     ::setpgid(pid, pid);  // for the fork path: no race with the child's own call
   }
-  double now = now_seconds();
+  double now = clock_.now();
   procs_[r.attempt_id] =
       Proc{pid, now, r.timeout_s, false, r.work_dir, r.hang_s, "", now, now, open_pidfd(pid)};
   if (spares_) spare_ = SpareWorker::start(worker_);  // loads while this job runs
@@ -186,7 +186,7 @@ LaunchInfo LocalExecutor::launch(const LaunchRequest& r) {
 
 std::vector<Completion> LocalExecutor::poll_once() {
   std::vector<Completion> done;
-  double now = now_seconds();
+  double now = clock_.now();
   for (auto it = procs_.begin(); it != procs_.end();) {
     auto& [id, p] = *it;
     Completion c;
@@ -263,7 +263,7 @@ Reattach LocalExecutor::reattach(const AttemptRecord& a) {
   if (a.host.empty() && a.pid) return Reattach::gone;
   std::optional<std::int64_t> pid = a.pid ? a.pid : find_worker(a.work_dir);
   if (!pid || !worker_alive(*pid, a.work_dir)) return Reattach::gone;
-  double now = now_seconds();
+  double now = clock_.now();
   procs_[a.attempt_id] = Proc{
       *pid, a.started_at, a.timeout_s,     true, a.work_dir, a.hang_s, read_heartbeat(a.work_dir),
       now,  now,          open_pidfd(*pid)};

@@ -5,6 +5,7 @@
 
 #include "exec/executor.hpp"
 #include "exec/spare_worker.hpp"
+#include "util/clock.hpp"
 
 namespace jamlab::orch {
 
@@ -14,7 +15,8 @@ namespace jamlab::orch {
 // worker is started while a job runs and waits for its job (spare_worker.hpp).
 class LocalExecutor : public Executor {
  public:
-  explicit LocalExecutor(std::filesystem::path worker, bool spares = false);
+  explicit LocalExecutor(std::filesystem::path worker, bool spares = false,
+                         const Clock& clock = system_clock());
   ~LocalExecutor() override;
   LocalExecutor(const LocalExecutor&) = delete;
   LocalExecutor& operator=(const LocalExecutor&) = delete;
@@ -50,6 +52,7 @@ class LocalExecutor : public Executor {
   std::filesystem::path worker_;
   std::map<std::int64_t, Proc> procs_;
   bool spares_;
+  const Clock& clock_;
   std::optional<SpareWorker> spare_;
 };
 

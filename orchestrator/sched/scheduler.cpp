@@ -34,7 +34,7 @@ void Scheduler::register_study() {
 
 bool Scheduler::session_alive(const SessionRow& s) {
   if (s.host == opt_.host) return process_alive(s.pid, "jamlab");
-  return now_seconds() - parse_iso(s.heartbeat_at) < opt_.stale_after_s;
+  return now() - parse_iso(s.heartbeat_at) < opt_.stale_after_s;
 }
 
 void Scheduler::open_session() {
@@ -102,7 +102,7 @@ void Scheduler::log_attempt_end(std::int64_t job_id, std::int64_t attempt_id, co
   else
     what = fmt::format("{} ({})", v.reason, v.message);
   auto target = get_dotted(spec, "protocol.phi");
-  double took = started_.count(attempt_id) ? now_seconds() - started_[attempt_id] : NAN;
+  double took = started_.count(attempt_id) ? now() - started_[attempt_id] : NAN;
   started_.erase(attempt_id);
   auto level = v.job_done ? spdlog::level::info : spdlog::level::warn;
   if (opt_.progress) opt_.progress->clear();
@@ -250,7 +250,7 @@ bool Scheduler::launch_next() {
         "writable, then run the same command again",
         dir.string(), why));
   }
-  started_[attempt_id] = now_seconds();
+  started_[attempt_id] = now();
   if (info.deferred) return true;  // recorded by flush_launches()
   Transaction tx(db_);
   store_.record_launch(attempt_id, info);
@@ -378,8 +378,7 @@ bool Scheduler::handle_interrupt(bool& yielding, double& yield_asked_at) {
   if (opt_.progress) opt_.progress->clear();
   // Attempts that ended meanwhile keep their results.
   for (const auto& c : executor_.wait(std::chrono::milliseconds(0))) handle(c);
-  if (opt_.interrupt->load() > 1 ||
-      (yielding && now_seconds() - yield_asked_at > opt_.yield_grace_s)) {
+  if (opt_.interrupt->load() > 1 || (yielding && now() - yield_asked_at > opt_.yield_grace_s)) {
     spdlog::warn("stopping {} running worker(s) now; their attempts are cancelled",
                  executor_.running());
     cancel_running("interrupted by the user");
@@ -387,7 +386,7 @@ bool Scheduler::handle_interrupt(bool& yielding, double& yield_asked_at) {
   }
   if (!yielding) {
     yielding = true;
-    yield_asked_at = now_seconds();
+    yield_asked_at = now();
     int asked = 0;
     for (const auto& a : store_.running_attempts()) {
       if (executor_.request_yield(a.record.attempt_id)) {
@@ -423,8 +422,8 @@ RunSummary Scheduler::run() {
     tx.commit();
   }
   RunSummary result;
-  double last_beat = now_seconds();
-  double last_progress_line = now_seconds();
+  double last_beat = now();
+  double last_progress_line = now();
   const bool progress_lines =
       opt_.progress_every_s > 0 && !(opt_.progress && opt_.progress->enabled());
   bool dirty = true;      // the progress bar needs redrawing
@@ -472,17 +471,17 @@ RunSummary Scheduler::run() {
         return s;  // as if killed: no session end, attempts left running
       }
     }
-    if (progress_lines && now_seconds() - last_progress_line >= opt_.progress_every_s) {
+    if (progress_lines && now() - last_progress_line >= opt_.progress_every_s) {
       log_progress();
-      last_progress_line = now_seconds();
+      last_progress_line = now();
     }
-    if (now_seconds() - last_beat > opt_.heartbeat_s) {
+    if (now() - last_beat > opt_.heartbeat_s) {
       std::vector<std::int64_t> ids;
       for (const auto& a : store_.running_attempts()) ids.push_back(a.record.attempt_id);
       Transaction tx(db_);
       store_.heartbeat(ids);
       tx.commit();
-      last_beat = now_seconds();
+      last_beat = now();
     }
   }
   if (opt_.progress) opt_.progress->clear();

@@ -18,6 +18,7 @@
 #include "sched/progress.hpp"
 #include "store/store.hpp"
 #include "study/study.hpp"
+#include "util/clock.hpp"
 
 namespace jamlab::orch {
 
@@ -44,7 +45,8 @@ struct SchedulerOptions {
   // Without a progress bar (no terminal: a log file, nohup, Slurm), a progress line with the
   // ETA this often [s]; 0 turns it off.
   double progress_every_s = 30;
-  std::string worker_sha;  // the worker binary's SHA-256, recorded with each attempt
+  std::string worker_sha;        // the worker binary's SHA-256, recorded with each attempt
+  const Clock* clock = nullptr;  // what staleness, heartbeats and grace are timed by; null: system
 };
 
 struct RunSummary {
@@ -94,6 +96,7 @@ class Scheduler {
   void finish_attempt(std::int64_t attempt_id, std::int64_t job_id, const Completion& c,
                       const std::filesystem::path& work_dir);
   bool session_alive(const SessionRow& s);
+  double now() const { return (opt_.clock ? *opt_.clock : system_clock()).now(); }
   RunSummary summary();
   void report_progress();
   void log_progress();  // one line, for logs without a terminal

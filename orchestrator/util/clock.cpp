@@ -23,6 +23,18 @@ double now_seconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
+namespace {
+class SystemClock : public Clock {
+ public:
+  double now() const override { return now_seconds(); }
+};
+}  // namespace
+
+const Clock& system_clock() {
+  static const SystemClock clock;
+  return clock;
+}
+
 double parse_iso(const std::string& s) {
   std::tm tm{};
   int ms = 0;

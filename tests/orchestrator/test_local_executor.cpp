@@ -65,13 +65,37 @@ TEST(LocalExecutor, RunsWorkersAndReportsExitCodes) {
   EXPECT_NE(std::ifstream(dir / "a2/worker.err").peek(), EOF);
 }
 
-TEST(LocalExecutor, TimeoutKillsTheWorker) {
+TEST(LocalExecutor, TimeoutKillsTheWorkerWhenItsTimeHasComeAndNotBefore) {
   TempDir dir;
-  LocalExecutor e(fake_worker());
-  auto info = e.launch(request(dir, 1, 0.67, 0.5));
-  auto done = wait_all(e);
+  test::ManualClock clock;
+  LocalExecutor e(fake_worker(), false, clock);
+  auto info = e.launch(request(dir, 1, 0.67, 5.0));  // a worker that never ends by itself
+  ASSERT_TRUE(test::eventually([&] { return process_alive(*info.pid, (dir / "a1").string()); }));
+  clock.advance(4.9);
+  EXPECT_TRUE(e.wait(std::chrono::milliseconds(0)).empty());
+  EXPECT_TRUE(process_alive(*info.pid, ""));
+  clock.advance(0.2);
+  auto done = e.wait(std::chrono::milliseconds(0));
   ASSERT_EQ(done.size(), 1u);
   EXPECT_TRUE(done[0].timed_out);
+  EXPECT_NE(done[0].message.find("timeout 5 s"), std::string::npos) << done[0].message;
+  EXPECT_FALSE(process_alive(*info.pid, ""));
+}
+
+TEST(LocalExecutor, AHungWorkerIsKilledAfterHangSWithoutProgress) {
+  TempDir dir;
+  test::ManualClock clock;
+  LocalExecutor e(fake_worker(), false, clock);
+  auto r = request(dir, 1, 0.67);
+  r.hang_s = 60;
+  auto info = e.launch(r);
+  ASSERT_TRUE(test::eventually([&] { return process_alive(*info.pid, (dir / "a1").string()); }));
+  clock.advance(59);
+  EXPECT_TRUE(e.wait(std::chrono::milliseconds(0)).empty());
+  clock.advance(2);
+  auto done = e.wait(std::chrono::milliseconds(0));
+  ASSERT_EQ(done.size(), 1u);
+  EXPECT_NE(done[0].message.find("hung: no progress"), std::string::npos) << done[0].message;
   EXPECT_FALSE(process_alive(*info.pid, ""));
 }
 

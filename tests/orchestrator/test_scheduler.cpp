@@ -594,6 +594,27 @@ TEST(Scheduler, ALiveOrchestratorElsewhereIsRespected) {
   EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM jobs"), 0);
 }
 
+// Another host's session is alive until its heartbeat is stale_after_s old, by the clock the
+// scheduler is given: one second before, the run is refused; one second after, it goes ahead.
+TEST(Scheduler, AnotherHostsSessionDiesWhenItsHeartbeatIsStale) {
+  Harness h(grid_study({0.6, 0.61}, {0.01}));
+  h.db->exec(
+      "INSERT INTO sessions(host, pid, command, executor, slots, started_at, heartbeat_at)"
+      " VALUES ('other-host', 77, 'jamlab run', 'local', 1, strftime('%Y-%m-%dT%H:%M:%fZ','now'),"
+      " strftime('%Y-%m-%dT%H:%M:%fZ','now'))");
+  test::ManualClock clock;
+  SchedulerOptions o = h.options();
+  o.clock = &clock;
+  o.stale_after_s = 600;
+  FakeExecutor exec(test::fake_ok);
+  clock.advance(599);
+  EXPECT_THROW(h.run(exec, o), DatabaseBusy);
+  EXPECT_TRUE(exec.launched.empty());
+  clock.advance(2);
+  EXPECT_TRUE(h.run(exec, o).finished);
+  EXPECT_EQ(exec.launched.size(), 2u);
+}
+
 TEST(Scheduler, InterruptedAndResumedEqualsUninterrupted) {
   Harness whole(test::small_study(true));
   FakeExecutor exec(test::fake_ok);

@@ -15,6 +15,7 @@
 
 #include "exec/fake_executor.hpp"
 #include "exec/local_executor.hpp"
+#include "util/clock.hpp"
 
 namespace jamlab::orch::test {
 
@@ -56,6 +57,17 @@ inline std::vector<Completion> wait_all(LocalExecutor& e, double seconds) {
     for (auto& c : e.wait(std::chrono::milliseconds(100))) all.push_back(c);
   return all;
 }
+
+// A clock that moves only when the test says so: timeouts, hang limits and grace periods then
+// expire on an explicit step, whatever the load on the machine.
+class ManualClock : public Clock {
+ public:
+  double now() const override { return t_; }
+  void advance(double seconds) { t_ += seconds; }
+
+ private:
+  double t_ = now_seconds();
+};
 
 class TempDir {
  public:
