@@ -5,9 +5,13 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "core/integrator.hpp"
 #include "core/scene_physics.hpp"
@@ -106,10 +110,66 @@ void register_all() {
   add(glass_beads(100000, 0.3, 0.64), &make_hertz_mindlin<true>, 2);
 }
 
+// The scene's packing as a LAMMPS data file (atom_style sphere, with velocities), and an
+// include file with the constants its deck needs, so that tools/bench/lammps-compare relaxes
+// exactly the packing jamlab-bench relaxes.
+void export_lammps(const Scene& scene, const std::string& out_dir) {
+  JobSpec spec;
+  System sys = prepared(scene, cache_dir(), &spec);
+  const Particles& p = sys.particles;
+  const double L = sys.box.edge;
+  std::filesystem::create_directories(out_dir);
+  const std::string base = out_dir + "/" + scene.name;
+  std::FILE* f = std::fopen((base + ".data").c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + base + ".data");
+  std::fprintf(f, "jamlab-bench %s, phi %.6f\n\n%zu atoms\n1 atom types\n\n", scene.name.c_str(),
+               sys.phi(), p.size());
+  std::fprintf(f, "0 %.17g xlo xhi\n0 %.17g ylo yhi\n0 %.17g zlo zhi\n\nAtoms # sphere\n\n", L, L,
+               L);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = p.radius[i];
+    const double rho = p.mass[i] / (4.0 / 3.0 * M_PI * r * r * r);
+    std::fprintf(f, "%zu 1 %.17g %.17g %.17g %.17g %.17g\n", i + 1, 2 * r, rho,
+                 PeriodicBox::wrap1(p.pos[i].x, L), PeriodicBox::wrap1(p.pos[i].y, L),
+                 PeriodicBox::wrap1(p.pos[i].z, L));
+  }
+  std::fprintf(f, "\nVelocities\n\n");
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3 w = p.omega.empty() ? Vec3{} : p.omega[i];
+    std::fprintf(f, "%zu %.17g %.17g %.17g %.17g %.17g %.17g\n", i + 1, p.vel[i].x, p.vel[i].y,
+                 p.vel[i].z, w.x, w.y, w.z);
+  }
+  std::fclose(f);
+  double r_min = p.radius[0], r_max = p.radius[0];
+  for (double r : p.radius) r_min = std::min(r_min, r), r_max = std::max(r_max, r);
+  if (r_max > r_min * (1 + 1e-12))
+    spdlog::warn("{}: polydisperse; LAMMPS's fix viscous uses one gamma for all", scene.name);
+  std::FILE* v = std::fopen((base + ".in").c_str(), "w");
+  if (!v) throw std::runtime_error("cannot write " + base + ".in");
+  // fix viscous applies F = -gamma v; jamlab's global damping is F = -b m v.
+  std::fprintf(v,
+               "variable dt equal %.17g\nvariable gamma equal %.17g\nvariable G equal %.17g\n"
+               "variable nu equal %.17g\nvariable mu equal %.17g\nvariable skin equal %.17g\n",
+               time_step(spec.scene, spec.protocol), spec.scene.damping * p.mass[0],
+               spec.scene.shear_modulus, spec.scene.poisson_ratio,
+               std::isinf(spec.scene.friction) ? 1e30 : spec.scene.friction,
+               spec.protocol.skin * 2 * r_max);
+  std::fclose(v);
+  std::printf("%s.data\n%s.in\n", base.c_str(), base.c_str());
+}
+
 }  // namespace
 }  // namespace jamlab::bench
 
 int main(int argc, char** argv) {
+  // --export-lammps DIR: write the 10k glass-bead packings for tools/bench/lammps-compare.
+  for (int i = 1; i + 1 < argc; ++i)
+    if (std::string(argv[i]) == "--export-lammps") {
+      spdlog::set_level(spdlog::level::warn);
+      jamlab::bench::export_lammps(jamlab::bench::glass_beads(10000, 0.3, 0.64), argv[i + 1]);
+      jamlab::bench::export_lammps(jamlab::bench::glass_beads(10000, 0, 0.64), argv[i + 1]);
+      return 0;
+    }
   // No OMP_WAIT_POLICY here: libgomp reads it when it loads, before main, so only the
   // environment sets it (README, Speed).
   spdlog::set_level(spdlog::level::warn);
