@@ -152,6 +152,12 @@ ProtocolSpec parse_protocol(JsonFields f, const SceneSpec& scene, const std::str
       throw InputError(r.path("stop_on_creep"),
                        "true watches damped MD's pressure over relax.window; FIRE stops on its "
                        "own criteria, so use \"damped_md\" or leave stop_on_creep false");
+    p.relax.stop_when_certain = r.boolean("stop_when_certain", false);
+    p.relax.certain_tolerance = r.number("certain_tolerance", 1e-2, 0, 1, true, false);
+    if (p.relax.stop_when_certain && p.relax.method == "fire")
+      throw InputError(r.path("stop_when_certain"),
+                       "true watches damped MD's pressure and contact network over relax.window; "
+                       "use \"damped_md\" or leave stop_when_certain false");
     r.finish();
   } else {
     p.steps = f.integer("steps", std::nullopt, 0, 1'000'000'000'000);
@@ -268,7 +274,9 @@ nlohmann::json JobSpec::resolved() const {
                    {"kinetic_floor", p.relax.kinetic_floor},
                    {"method", p.relax.method},
                    {"force_tolerance", p.relax.force_tolerance},
-                   {"stop_on_creep", p.relax.stop_on_creep}};
+                   {"stop_on_creep", p.relax.stop_on_creep},
+                   {"stop_when_certain", p.relax.stop_when_certain},
+                   {"certain_tolerance", p.relax.certain_tolerance}};
   } else {
     pr["steps"] = p.steps;
   }

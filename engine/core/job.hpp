@@ -41,6 +41,9 @@ struct RelaxSpec {
   double pressure_floor = 0;         // [Pa] below it the pressure counts as zero
   double kinetic_floor = 0;          // [J per particle] below it the packing is at rest
   bool stop_on_creep = false;        // stop a hypostatic packing losing pressure (monitor)
+  // Stop as soon as the classification is certain (monitor): bisection probes need only it.
+  bool stop_when_certain = false;
+  double certain_tolerance = 1e-2;  // pressure spread over a window a rigid network may keep
 };
 
 struct StartSpec {

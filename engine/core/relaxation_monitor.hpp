@@ -9,6 +9,14 @@
 // lose it or gain contacts; it is the rule the worker already applies to a final packing whose
 // pressure held still (run_job.cpp), applied a window after the network first fails instead
 // of when the pressure stops moving.
+// With relax.stop_when_certain, after the first window, it stops a probe once its answer is
+// certain, for a bisection needs only the answer: jammed when the network has passed Maxwell's
+// count at every sample of a whole window and the pressure's spread over that window is within
+// relax.certain_tolerance; unjammed when the network has failed the count over a whole window
+// and the window's pressures fall on an exponential (R^2 >= kDecayFit) that reaches the
+// pressure floor before relax.max_steps. Either way the run without the rule would end with the
+// same classification unless the network changes its rigidity after a whole window without
+// doing so; docs/performance.md measures how often that happens.
 #include <deque>
 #include <functional>
 
@@ -18,7 +26,16 @@ namespace jamlab {
 
 class RelaxationMonitor {
  public:
-  enum class Verdict { kContinue, kJammed, kUnjammed, kCreep, kExhausted };
+  enum class Verdict {
+    kContinue,
+    kJammed,
+    kUnjammed,
+    kCreep,
+    kExhausted,
+    kCertainJammed,
+    kCertainUnjammed
+  };
+  static constexpr double kDecayFit = 0.98;
 
   RelaxationMonitor(const RelaxSpec& spec, long long particles);
 
@@ -44,6 +61,9 @@ class RelaxationMonitor {
   long long steps_ = 0;
   std::deque<double> samples_;
   std::size_t hypostatic_samples_ = 0;  // consecutive samples that failed Maxwell's count
+  std::size_t rigid_samples_ = 0;       // consecutive samples that passed it
+  // The window's pressures on an exponential that reaches the floor before max_steps.
+  bool decays_to_floor() const;
 };
 
 }  // namespace jamlab

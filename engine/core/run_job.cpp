@@ -159,6 +159,18 @@ void relax_with_damped_md(System& sys, const Particles& p, const RelaxSpec& spec
     out.classification = "jammed";
   } else if (verdict == V::kUnjammed) {
     out.classification = "unjammed";
+  } else if (verdict == V::kCertainJammed) {
+    out.classification = "jammed";
+    out.message = "certain (relax.stop_when_certain): rigid over the whole window, now " +
+                  rigidity_text(last_count) + ", pressure spread " +
+                  std::to_string(out.pressure_spread) + " within " +
+                  std::to_string(spec.certain_tolerance);
+  } else if (verdict == V::kCertainUnjammed) {
+    out.classification = "unjammed";
+    out.message = "certain (relax.stop_when_certain): hypostatic over the whole window, now " +
+                  rigidity_text(last_count) + ", pressure falling exponentially from " +
+                  std::to_string(monitor.window_first()) + " to " +
+                  std::to_string(monitor.window_last()) + " Pa towards the floor";
   } else if (verdict == V::kCreep) {
     out.classification = "unjammed";
     out.message = "creep (relax.stop_on_creep): hypostatic over the whole window, now " +

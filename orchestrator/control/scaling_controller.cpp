@@ -83,10 +83,14 @@ void ScalingController::fit(Store& store, std::int64_t stage_id, std::int64_t hi
   // the bisection's own jammed probes, which are packings of the same compression. At
   // N ~ 1e3 the six scaling points alone leave Z_c to single-packing noise (emulsion-small:
   // Z_c 5.51 and 5.74 from them, 6.00 and 5.91 with the probes added).
+  // Probes stopped once their answer was certain (stop_when_certain) were not relaxed in
+  // full: their pressure is an answer's by-product, not a measurement, so they stay out.
   Statement q(store.db(),
               "SELECT DISTINCT r.job_id, r.phi, r.pressure, r.z, r.classification FROM job_uses u"
-              " JOIN results r ON r.job_id=u.job_id WHERE u.history_id=? AND r.phi > ?"
-              " AND r.status IN ('converged', 'not_converged') ORDER BY r.phi, r.job_id");
+              " JOIN results r ON r.job_id=u.job_id JOIN jobs j ON j.id=u.job_id"
+              " WHERE u.history_id=? AND r.phi > ? AND r.status IN ('converged', 'not_converged')"
+              " AND json_extract(j.spec, '$.protocol.relax.stop_when_certain') IS NOT 1"
+              " ORDER BY r.phi, r.job_id");
   q.bind(1, history_id).bind(2, phi_c);
   while (q.step()) {
     auto cls = q.opt_text(4);

@@ -143,6 +143,9 @@ JammingWindow fit_jamming_window(const std::vector<LabelledProbe>& probes, doubl
       (r.clusters > 1 ? student_t_quantile(0.841344746, r.clusters - 1) : 1.0) * r.phi_half_se;
   r.width = 2 / x[1];
   r.ok = std::isfinite(r.phi_half) && std::isfinite(r.width);
+  // At the bound the window is no wider than the resolution: an upper bound as well.
+  const bool separable = r.unresolved;
+  r.unresolved = r.unresolved || at_bound;
   if (r.unresolved)
     r.message =
         fmt::format("no probe contradicts another: the window is narrower than {:.2g}", r.width);

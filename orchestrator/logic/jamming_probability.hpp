@@ -23,9 +23,9 @@ struct JammingWindow {
   double phi_half_se = 0;    // cluster-robust (by seed), small-sample corrected
   double phi_half_ci68 = 0;  // t_{0.8413, K-1} * se with K clusters
   double width = 0;          // 2w, in phi
-  // True when no probe contradicts another (every jammed one above every unjammed one): the
-  // window is then narrower than the probes resolve; width is the resolution given, an upper
-  // bound, and phi_half the middle of the gap.
+  // True when the window is narrower than the probes resolve, so that width is the resolution
+  // given, an upper bound: when no probe contradicts another (every jammed one above every
+  // unjammed one; phi_half is then the middle of the gap), or when the fit ends on the bound.
   bool unresolved = false;
   int probes = 0, clusters = 0;
 };

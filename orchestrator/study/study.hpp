@@ -35,6 +35,8 @@ struct BisectionStage {
   // (kBranchMarks of them, evenly spaced in [lo, hi)), and later probes start from the
   // checkpoint just below their phi (docs/orchestrator.md, Branching).
   bool branching = true;
+  // Probes stop relaxing once their answer is certain (protocol.relax.stop_when_certain).
+  bool stop_when_certain = false;
   JammedCriterion jammed;
 };
 

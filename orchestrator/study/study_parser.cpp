@@ -320,7 +320,7 @@ Study parse_study(const json& j) {
       } else if (stage.kind == "bisection") {
         c.keys(st, p,
                {"name", "kind", "axes", "cases", "seeds", "lo", "hi", "tolerance", "max_probes",
-                "probes_per_round", "verify_bracket", "branching", "jammed"});
+                "probes_per_round", "verify_bracket", "branching", "stop_when_certain", "jammed"});
         stage.combinations = combinations(c, st, p, any);
         for (const auto& combo : stage.combinations)
           if (combo.contains("protocol.phi")) {
@@ -356,6 +356,12 @@ Study parse_study(const json& j) {
             c.fail(p + ".branching", st["branching"], "expected true or false");
           else
             b.branching = st["branching"].get<bool>();
+        }
+        if (st.contains("stop_when_certain")) {
+          if (!st["stop_when_certain"].is_boolean())
+            c.fail(p + ".stop_when_certain", st["stop_when_certain"], "expected true or false");
+          else
+            b.stop_when_certain = st["stop_when_certain"].get<bool>();
         }
         if (b.verify_bracket && b.max_probes < 2)
           c.fail(p + ".max_probes", st.value("max_probes", json()),

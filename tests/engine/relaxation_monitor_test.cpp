@@ -113,3 +113,56 @@ TEST(RelaxationMonitor, FloorsEndRelaxationAsUnjammedWhateverTheNetwork) {
 
 }  // namespace
 }  // namespace jamlab
+
+namespace jamlab {
+namespace {
+
+RelaxSpec certain_spec() {
+  RelaxSpec s = spec(false);
+  s.stop_when_certain = true;
+  s.certain_tolerance = 1e-2;
+  s.max_steps = 100000;
+  return s;
+}
+const auto never = [](long long) { return false; };
+
+TEST(RelaxationMonitorCertain, ARigidNetworkWithASettledPressureIsJammedAfterAWindow) {
+  // Spread 0.5 % over a window: above the tolerance, so the plain test waits, but within the
+  // certain tolerance. The first window does not count; 21 rigid samples end at step 41.
+  const auto slow = [](long long s) {
+    return 10.0 * (1 + 0.005 * std::exp(-0.001 * s)) + 0.02 * std::sin(s);
+  };
+  const auto [v, step] = run(certain_spec(), slow, never);
+  EXPECT_EQ(v, V::kCertainJammed);
+  EXPECT_EQ(step, 41);
+  // Without the rule the same history is left to the plain tests.
+  EXPECT_NE(run(spec(false), slow, never).first, V::kCertainJammed);
+}
+
+TEST(RelaxationMonitorCertain, AHypostaticNetworkDecayingToTheFloorIsUnjammedAfterAWindow) {
+  // 100 exp(-0.01 s) reaches the floor 1e-6 at s = 1842, long before max_steps.
+  const auto [v, step] = run(certain_spec(), falling, always);
+  EXPECT_EQ(v, V::kCertainUnjammed);
+  EXPECT_EQ(step, 41);
+  // A decay too slow to reach the floor by max_steps is not certain.
+  RelaxSpec s = certain_spec();
+  s.max_steps = 1000;
+  EXPECT_EQ(run(s, falling, always).first, V::kExhausted);
+}
+
+TEST(RelaxationMonitorCertain, NoCertaintyWhileTheNetworkChangesOrThePressureIsNotExponential) {
+  RelaxSpec s = certain_spec();
+  s.max_steps = 2000;
+  // Rigid and hypostatic by turns: neither count fills a window.
+  const auto flip = [](long long s) { return s % 7 == 0; };
+  EXPECT_EQ(run(s, falling, flip).first, V::kExhausted);
+  // A hypostatic network whose pressure wobbles (R^2 < 0.98) is not certain.
+  const auto wobble = [](long long s) { return 1.0 + 0.5 * std::sin(0.7 * s); };
+  EXPECT_EQ(run(s, wobble, always).first, V::kExhausted);
+  // A rigid network whose pressure still moves by more than the certain tolerance waits.
+  const auto moving = [](long long s) { return 10.0 * std::exp(-0.002 * s); };
+  EXPECT_NE(run(s, moving, never).first, V::kCertainJammed);
+}
+
+}  // namespace
+}  // namespace jamlab

@@ -305,6 +305,22 @@ TEST(Scheduler, SeedsFormOneEnsembleWithAnErrorBar) {
   EXPECT_EQ(h.text("SELECT updated_at || fingerprint FROM ensembles"), before);
 }
 
+TEST(Scheduler, StopWhenCertainReachesTheProbesOnly) {
+  json s = test::small_study();
+  s["stages"][0]["stop_when_certain"] = true;
+  Harness h(s);
+  FakeExecutor exec(test::fake_ok);
+  h.run(exec);
+  EXPECT_GT(h.scalar("SELECT COUNT(*) FROM v_jobs WHERE role='probe'"), 0);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM v_jobs WHERE role='probe' AND"
+                     " json_extract(spec, '$.protocol.relax.stop_when_certain') IS NOT 1"),
+            0);
+  EXPECT_GT(h.scalar("SELECT COUNT(*) FROM v_jobs WHERE role='scaling'"), 0);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM v_jobs WHERE role='scaling' AND"
+                     " json_extract(spec, '$.protocol.relax.stop_when_certain') IS NOT NULL"),
+            0);
+}
+
 TEST(Scheduler, ContradictionsCountInTheEnsemble) {
   json s = test::small_study();
   s["base"]["scene"]["force_law"] = "hertz_mindlin";

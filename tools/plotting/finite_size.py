@@ -41,7 +41,10 @@ def _sigma(e, floor):
     return s if s and s > 0 else floor
 
 
-def fit_limit(points, x_grid=np.linspace(0.1, 2.0, 96)):
+X_GRID = np.linspace(0.1, 2.0, 96)
+
+
+def fit_limit(points, x_grid=X_GRID):
     """phi_c(N) = phi_inf - a N^-x. For each x the model is linear in (phi_inf, a); the best
     x minimises chi^2, and phi_inf's error combines its linear error at that x with its spread
     over every x within chi^2_min + 1 (the profile interval)."""
@@ -98,11 +101,14 @@ def plot_finite_size(out, db, name="finite_size"):
                 ax_phi.annotate(f"{p['contradictions']} contradiction(s)", (p["n"], p["phi_c"]),
                                 fontsize=6, color=c, xytext=(4, -8), textcoords="offset points")
         fit = fit_limit(pts)
+        fit["x_on_edge"] = fit["x"] in (X_GRID[0], X_GRID[-1])
         results[(system, rate)] = dict(limit=fit, width=fit_width(pts), points=pts)
         nn = np.logspace(math.log10(min(n)), math.log10(max(n) * 3), 100)
         ax_phi.plot(nn, fit["phi_inf"] - fit["a"] * nn ** -fit["x"], "-", color=c, lw=1)
         ax_phi.axhline(fit["phi_inf"], color=c, ls=":", lw=0.8)
-        ax_phi.annotate(f"phi_c(inf) = {fit['phi_inf']:.4f} ± {fit['se']:.4f}, x = {fit['x']:.2f}",
+        edge = fit["x"] in (X_GRID[0], X_GRID[-1])
+        xs = f"x = {fit['x']:.2f}" + (" (on the grid's edge: x is not determined)" if edge else "")
+        ax_phi.annotate(f"phi_c(inf) = {fit['phi_inf']:.4f} ± {fit['se']:.4f}, {xs}",
                         (0.02, fit["phi_inf"]), xycoords=("axes fraction", "data"), fontsize=7,
                         color=c, xytext=(0, 3), textcoords="offset points")
         res = [p for p in pts if p["width"]]
