@@ -62,6 +62,7 @@ target_link_libraries(jamlab_orch PUBLIC SQLite::SQLite3 Eigen3::Eigen nlohmann_
 target_compile_options(jamlab_orch PRIVATE -Wno-missing-field-initializers)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 target_compile_definitions(jamlab_orch PRIVATE
+  JAMLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   JAMLAB_ORCH_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
 
 # GCC 12 warns inside its own AVX-512 intrinsics when Eigen is built with -march=native.

@@ -40,6 +40,8 @@ inline constexpr int kExitInterrupted = 130;
 int run_command(const RunArgs& args, const std::atomic<int>& interrupt);
 int status_command(const std::filesystem::path& db);
 int report_command(const std::filesystem::path& db);
+// Runs tools/report-html (Python 3 with matplotlib) on the database.
+int html_report_command(const std::filesystem::path& db, const std::filesystem::path& out);
 // format: csv | json (an array of objects, NULL as null); out: a file, or stdout when empty.
 int export_command(const std::filesystem::path& db, const std::string& table,
                    const std::string& format, const std::filesystem::path& out);

@@ -91,6 +91,9 @@ int main(int argc, char** argv) {
   status_cmd->add_option("--db", db, "database")->required();
   auto* report_cmd = app.add_subcommand("report", "Table I-style results beside the paper's");
   report_cmd->add_option("--db", db, "database")->required();
+  std::string html_out;
+  report_cmd->add_option("--html", html_out,
+                         "write one self-contained HTML report (figures inline) to this file");
   auto* export_cmd = app.add_subcommand("export", "a table or view as CSV or JSON");
   export_cmd->add_option("--db", db, "database")->required();
   export_cmd->add_option("--table", table, "table or view name")->required();
@@ -159,7 +162,8 @@ int main(int argc, char** argv) {
       return run_command(run, g_interrupt);
     }
     if (*status_cmd) return status_command(db);
-    if (*report_cmd) return report_command(db);
+    if (*report_cmd)
+      return html_out.empty() ? report_command(db) : html_report_command(db, html_out);
     if (*export_cmd) return export_command(db, table, format, out_file);
     if (*jobs_cmd)
       return jobs_command(

@@ -1,13 +1,20 @@
 #include <fmt/format.h>
+#include <spawn.h>
 #include <spdlog/spdlog.h>
+#include <sys/wait.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "cli/commands.hpp"
 #include "cli/open_database.hpp"
 #include "cli/paper_table.hpp"
+
+extern char** environ;
 
 namespace jamlab::orch {
 namespace {
@@ -162,6 +169,40 @@ int report_command(const std::filesystem::path& file) {
   print_ensembles(*db);
   print_histories(*db);
   return kExitOk;
+}
+
+// The HTML report draws its figures with the matplotlib code tools/plot uses, so it is that
+// script's job; this finds it ($JAMLAB_TOOLS, else the source tree this binary was built from)
+// and passes the arguments on.
+int html_report_command(const std::filesystem::path& db, const std::filesystem::path& out) {
+  if (!std::filesystem::exists(db)) {
+    spdlog::error("no such database: {}", db.string());
+    return kExitBadStudy;
+  }
+  const char* env = std::getenv("JAMLAB_TOOLS");
+  const std::filesystem::path tools = env ? env : JAMLAB_SOURCE_DIR "/tools";
+  const std::filesystem::path script = tools / "report-html";
+  if (!std::filesystem::exists(script)) {
+    spdlog::error("report --html needs {} (set JAMLAB_TOOLS to the tools/ folder of jamlab)",
+                  script.string());
+    return kExitError;
+  }
+  const std::string s = script.string(), d = db.string(), o = out.string();
+  std::vector<char*> argv = {const_cast<char*>("/usr/bin/python3"),
+                             const_cast<char*>(s.c_str()),
+                             const_cast<char*>("--db"),
+                             const_cast<char*>(d.c_str()),
+                             const_cast<char*>("--out"),
+                             const_cast<char*>(o.c_str()),
+                             nullptr};
+  pid_t pid = -1;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) {
+    spdlog::error("report --html: cannot run /usr/bin/python3 (Debian python3-matplotlib)");
+    return kExitError;
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? kExitOk : kExitError;
 }
 
 }  // namespace jamlab::orch

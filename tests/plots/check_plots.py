@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Physics test of tools/plot: run the quickstart study into a fresh database, plot it, and
-check that every expected figure exists, is non-empty and is a valid PNG / SVG.
+check that every expected figure exists, is non-empty and is a valid PNG / SVG; then render
+`jamlab report --html` in headless Chromium (skipped, saying so, without chromium).
 
     check_plots.py --bin BUILD/bin --source SOURCE_DIR [--jobs K] [--keep DIR]
 
@@ -10,6 +11,7 @@ Only the standard library is used here; tools/plot itself runs under /usr/bin/py
 import os
 import sys
 
+from browser_check import report_problems
 from plot_test_support import arguments, figure_problems, finish, plot, run_study
 
 # quickstart has an emulsion and a granular mu = 0.3 history: every figure is expected
@@ -23,7 +25,11 @@ def main():
     out = os.path.join(work, "plots")
     listing = plot(args, db, out)
     problems = [p for name in FIGURES for p in figure_problems(out, name, listing)]
-    return finish(args, work, problems, f"{2 * len(FIGURES)} figures in {out}")
+    # The HTML report of the same database, rendered in a browser.
+    html_problems, note = report_problems(os.path.join(args.bin, "jamlab"), db, work)
+    print(note)
+    problems += html_problems
+    return finish(args, work, problems, f"{2 * len(FIGURES)} figures in {out}; {note}")
 
 
 if __name__ == "__main__":
