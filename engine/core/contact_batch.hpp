@@ -73,25 +73,8 @@ class ContactBatch {
         const double vn = nx * vx + ny * vy + nz * vz;
         const double tx = vx - nx * vn, ty = vy - ny * vn, tz = vz - nz * vn;
         const Vec3 s0 = spring[pk_[m]];
-        // Keep the spring in the current tangent plane without changing its length: a rigid
-        // rotation of the pair must not create or destroy tangential force. The length is
-        // restored by sqrt(1 + e), e = sn^2 / p2, whose series to e^2 is exact to rounding
-        // for e < 1e-5 (the contact turns by a small angle per step).
-        const double sn = nx * s0.x + ny * s0.y + nz * s0.z;
-        double sx = s0.x - nx * sn, sy = s0.y - ny * sn, sz = s0.z - nz * sn;
-        const double p2 = sx * sx + sy * sy + sz * sz;
-        const double e = p2 > 0 ? sn * sn / p2 : 0.0;
-        const double keep = e < 1e-5 ? 1 + e * (0.5 - 0.125 * e) : std::sqrt(1 + e);
-        // Mindlin increment dF_t = -k_t (R xi)^1/2 ds with ds = v_t dt / 2 (2s is the
-        // relative displacement), paper Eq. (2).
-        const double kdt = law.kt * std::sqrt(r_eff * xi) * 0.5 * dt;
-        sx = sx * keep - tx * kdt, sy = sy * keep - ty * kdt, sz = sz * keep - tz * kdt;
-        if constexpr (Law::kCoulombLimit) {  // slide: reset to the Coulomb limit, Eq. (4)
-          const double limit = law.mu * fn;
-          const double m2 = sx * sx + sy * sy + sz * sz;
-          const double slide = m2 > limit * limit ? limit / std::sqrt(m2) : 1.0;
-          sx *= slide, sy *= slide, sz *= slide;
-        }
+        double sx = s0.x, sy = s0.y, sz = s0.z;
+        law.spring_step(sx, sy, sz, nx, ny, nz, tx, ty, tz, r_eff, xi, fn, dt);
         sx_[m] = sx, sy_[m] = sy, sz_[m] = sz;
         // An explicit fma: left to contraction, the compiler's 16-lane main loop rounded
         // n fn + s in two steps and its 8-lane remainder in one, so a contact's force depended

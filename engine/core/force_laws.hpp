@@ -45,6 +45,35 @@ struct HertzMindlin : HertzNormal {
   double tangential_stiffness(double xi, double r_eff) const {
     return 0.5 * kt * std::sqrt(r_eff * xi);
   }
+
+  // One step of a contact's spring, the tangential force s = (sx, sy, sz) [N], in the order
+  // of LAMMPS GRANULAR's tangential sub-model: carried into the tangent plane of the unit
+  // normal n (j to i) without changing its length, so that a rigid rotation of the pair
+  // neither creates nor destroys tangential force; incremented by Mindlin's
+  // dF_t = -k_t (R xi)^1/2 ds with ds = t dt / 2 for the tangential relative velocity t [m/s]
+  // over dt [s], Eq. (2); cut to the Coulomb limit mu fn, Eq. (4). On components, not Vec3,
+  // so that the SIMD batch (contact_batch.hpp) runs it in one lane and the reference loop
+  // (pair_kernel_reference.hpp) runs the same arithmetic.
+  [[gnu::always_inline]] inline void spring_step(double& sx, double& sy, double& sz, double nx,
+                                                 double ny, double nz, double tx, double ty,
+                                                 double tz, double r_eff, double xi, double fn,
+                                                 double dt) const {
+    // The length is restored by sqrt(1 + e), e = sn^2 / p2, whose series to e^2 is exact to
+    // rounding for e < 1e-5 (the contact turns by a small angle per step).
+    const double sn = nx * sx + ny * sy + nz * sz;
+    sx = sx - nx * sn, sy = sy - ny * sn, sz = sz - nz * sn;
+    const double p2 = sx * sx + sy * sy + sz * sz;
+    const double e = p2 > 0 ? sn * sn / p2 : 0.0;
+    const double keep = e < 1e-5 ? 1 + e * (0.5 - 0.125 * e) : std::sqrt(1 + e);
+    const double kdt = kt * std::sqrt(r_eff * xi) * 0.5 * dt;
+    sx = sx * keep - tx * kdt, sy = sy * keep - ty * kdt, sz = sz * keep - tz * kdt;
+    if constexpr (kCoulomb) {  // slide: reset to the Coulomb limit
+      const double limit = mu * fn;
+      const double m2 = sx * sx + sy * sy + sz * sz;
+      const double slide = m2 > limit * limit ? limit / std::sqrt(m2) : 1.0;
+      sx *= slide, sy *= slide, sz *= slide;
+    }
+  }
 };
 
 // Emulsion droplets, paper Eq. (8): f = 1.23 sigma R^0.28 xi^1.28, a fit of contact areas

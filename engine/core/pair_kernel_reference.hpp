@@ -56,27 +56,7 @@ ForceTally reference_contact_forces(const Particles& p, const PeriodicBox& box,
         const Vec3 vrel = p.vel[i] - p.vel[j] - cross(p.omega[i] * ai + p.omega[j] * aj, nrm);
         const Vec3 vt = vrel - nrm * dot(nrm, vrel);
         Vec3 s = history->spring[k];
-        // Keep the spring in the current tangent plane without changing its length: a rigid
-        // rotation of the pair must not create or destroy tangential force.
-        const double sn = dot(nrm, s);
-        if (sn != 0) {
-          s -= nrm * sn;
-          const double p2 = dot(s, s);
-          // Length restored by sqrt(1 + e), e = sn^2 / p2, which is tiny (the contact turns by
-          // a small angle per step): the series to e^2 is exact to rounding for e < 1e-5.
-          if (p2 > 0) {
-            const double e = sn * sn / p2;
-            s *= e < 1e-5 ? 1 + e * (0.5 - 0.125 * e) : std::sqrt(1 + e);
-          }
-        }
-        // Mindlin increment dF_t = -k_t (R xi)^1/2 ds with ds = v_t dt / 2 (2s is the
-        // relative displacement), paper Eq. (2).
-        s -= vt * (law.kt * std::sqrt(r_eff * xi) * 0.5 * dt);
-        if constexpr (Law::kCoulombLimit) {
-          const double limit = law.mu * fn;
-          const double m2 = dot(s, s);
-          if (m2 > limit * limit) s *= limit / std::sqrt(m2);  // slide: reset to Coulomb
-        }
+        law.spring_step(s.x, s.y, s.z, nrm.x, nrm.y, nrm.z, vt.x, vt.y, vt.z, r_eff, xi, fn, dt);
         history->spring[k] = s;
         f += s;
         const Vec3 tq = cross(nrm, s);  // torque = -a n x F_t on both grains
