@@ -56,7 +56,8 @@ add_library(jamlab_orch STATIC
 target_include_directories(jamlab_orch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(jamlab_orch PUBLIC SQLite::SQLite3 Eigen3::Eigen nlohmann_json::nlohmann_json
-  spdlog::spdlog CLI11::CLI11 Threads::Threads)
+  spdlog::spdlog CLI11::CLI11 Threads::Threads
+  PRIVATE OpenSSL::Crypto)  # SHA-256 of jobs, studies and worker binaries
 # Events name what they refer to with designated initializers ({.job = id}); the others are
 # meant to stay empty.
 target_compile_options(jamlab_orch PRIVATE -Wno-missing-field-initializers)
