@@ -45,6 +45,7 @@ configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/jamlab/version
 
 include(cmake/JamlabTesting.cmake)
 
+add_subdirectory(contract)
 add_subdirectory(engine)
 add_subdirectory(bench)
 add_subdirectory(orchestrator)

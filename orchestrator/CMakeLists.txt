@@ -10,7 +10,6 @@ add_library(jamlab_orch STATIC
   util/canonical_json.cpp
   util/json_path.cpp
   util/clock.cpp
-  util/atomic_file.cpp
   study/study_parser.cpp
   study/job_builder.cpp
   logic/bisection.cpp
@@ -56,7 +55,7 @@ add_library(jamlab_orch STATIC
 target_include_directories(jamlab_orch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(jamlab_orch PUBLIC SQLite::SQLite3 Eigen3::Eigen nlohmann_json::nlohmann_json
-  spdlog::spdlog CLI11::CLI11 Threads::Threads
+  spdlog::spdlog CLI11::CLI11 Threads::Threads jamlab_contract
   PRIVATE OpenSSL::Crypto)  # SHA-256 of jobs, studies and worker binaries
 # Events name what they refer to with designated initializers ({.job = id}); the others are
 # meant to stay empty.

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "contract/atomic_file.hpp"
+
 namespace jamlab {
 
 namespace {
@@ -96,14 +98,7 @@ void write_checkpoint(const std::string& path, const System& sys, const Checkpoi
   w.put(static_cast<std::uint64_t>(springs.size()));
   w.put_array(springs);
   w.put(fnv1a(w.bytes.data(), w.bytes.size()));
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(w.bytes.data(), static_cast<std::streamsize>(w.bytes.size()));
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write checkpoint \"" + tmp + "\"");
-  }
-  std::filesystem::rename(tmp, path);
+  contract::write_file_atomically(path, std::string_view(w.bytes.data(), w.bytes.size()));
 }
 
 System read_checkpoint(const std::string& path, CheckpointMeta* meta) {

@@ -1,7 +1,6 @@
 # Measurements on a finished packing, and the file formats a run leaves behind.
 add_library(jamlab_measure STATIC
   analyze_command.cpp
-  atomic_file.cpp
   contact_number_distribution.cpp
   coordination.cpp
   force_distribution.cpp
@@ -20,4 +19,5 @@ add_library(jamlab_measure STATIC
   stress.cpp
 )
 target_include_directories(jamlab_measure PUBLIC ${PROJECT_SOURCE_DIR}/engine)
-target_link_libraries(jamlab_measure PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(jamlab_measure PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  jamlab_contract)

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string_view>
 
-#include "measure/atomic_file.hpp"
+#include "contract/atomic_file.hpp"
 #include "measure/line_reader.hpp"
 #include "measure/number_text.hpp"
 #include "measure/packing_checks.hpp"
@@ -140,7 +140,7 @@ void write_extxyz(const std::string& path, const Packing& packing, const ExtxyzE
   const bool has_velocity = !packing.velocity.empty();
   const bool has_omega = !extras.omega.empty();
   const bool has_force = !extras.force.empty();
-  write_file_atomically(path, [&](std::ostream& out) {
+  contract::write_file_atomically(path, [&](std::ostream& out) {
     const std::string l = format_double(packing.box);
     out << n << '\n';
     out << "Lattice=\"" << l << " 0.0 0.0 0.0 " << l << " 0.0 0.0 0.0 " << l << "\" ";
@@ -263,7 +263,7 @@ ExtxyzFile read_extxyz(const std::string& path) {
 
 void write_contacts_csv(const std::string& path, const Packing& packing) {
   check_packing(packing);
-  write_file_atomically(path, [&](std::ostream& out) {
+  contract::write_file_atomically(path, [&](std::ostream& out) {
     out << kContactsHeader << '\n';
     for (const Contact& c : packing.contacts) {
       out << c.i << ',' << c.j;

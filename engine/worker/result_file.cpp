@@ -2,8 +2,8 @@
 
 #include <cmath>
 
+#include "contract/atomic_file.hpp"
 #include "jamlab/version.hpp"
-#include "measure/atomic_file.hpp"
 
 namespace jamlab {
 
@@ -94,7 +94,7 @@ nlohmann::json error_json(const nlohmann::json& job, const std::string& message,
 }
 
 void write_result(const std::string& out_dir, const nlohmann::json& result) {
-  measure::write_file_atomically(out_dir + "/result.json", [&](std::ostream& o) {
+  contract::write_file_atomically(out_dir + "/result.json", [&](std::ostream& o) {
     o << result.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   });
 }

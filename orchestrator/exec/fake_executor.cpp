@@ -2,7 +2,7 @@
 
 #include <fstream>
 
-#include "util/atomic_file.hpp"
+#include "contract/atomic_file.hpp"
 
 namespace jamlab::orch {
 
@@ -32,11 +32,11 @@ std::vector<Completion> FakeExecutor::wait(std::chrono::milliseconds) {
     } else if (!run.outcome.never_ends && run.age >= run.outcome.ticks) {
       std::filesystem::create_directories(run.work_dir);
       for (const auto& [name, content] : run.outcome.files)
-        write_file_atomically(run.work_dir / name, content);
+        contract::write_file_atomically(run.work_dir / name, content);
       if (run.outcome.result)
-        write_file_atomically(run.work_dir / "result.json", run.outcome.result->dump(2));
+        contract::write_file_atomically(run.work_dir / "result.json", run.outcome.result->dump(2));
       else if (!run.outcome.raw_result.empty())
-        write_file_atomically(run.work_dir / "result.json", run.outcome.raw_result);
+        contract::write_file_atomically(run.work_dir / "result.json", run.outcome.raw_result);
       if (!run.adopted) c.exit_code = run.outcome.exit_code;
       finished = true;
     }

@@ -9,10 +9,10 @@
 #include <sstream>
 #include <thread>
 
+#include "contract/atomic_file.hpp"
 #include "exec/batch_script.hpp"
 #include "exec/slurm_state.hpp"
 #include "store/result_file.hpp"
-#include "util/atomic_file.hpp"
 #include "util/clock.hpp"
 
 namespace jamlab::orch {
@@ -68,14 +68,15 @@ std::vector<std::pair<std::int64_t, LaunchInfo>> SlurmExecutor::flush() {
   s.extra = opt_.slurm.sbatch_args;
   auto argv = sbatch_argv(s);
   try {
-    write_file_atomically(manifest, manifest_text(lines));
-    write_file_atomically(
+    contract::write_file_atomically(manifest, manifest_text(lines));
+    contract::write_file_atomically(
         script, batch_script_text(opt_.worker, manifest, s.cpus_per_task, shell_quote(argv)));
     std::filesystem::permissions(script, std::filesystem::perms::owner_exec,
                                  std::filesystem::perm_options::add);
     for (std::size_t i = 0; i < batch.size(); ++i)
-      write_file_atomically(batch[i].work_dir / kSubmissionFile,
-                            fmt::format("{} {}\n", name, array ? std::to_string(i) : "-"));
+      contract::write_file_atomically(
+          batch[i].work_dir / kSubmissionFile,
+          fmt::format("{} {}\n", name, array ? std::to_string(i) : "-"));
   } catch (const std::exception& e) {
     throw SlurmSubmitError(
         fmt::format("cannot write the batch script {}: {}", script.string(), e.what()));

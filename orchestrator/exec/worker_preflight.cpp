@@ -8,8 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "contract/atomic_file.hpp"
 #include "study/job_builder.hpp"
-#include "util/atomic_file.hpp"
 #include "util/canonical_json.hpp"
 #include "util/json_path.hpp"
 
@@ -62,7 +62,7 @@ std::vector<std::string> preflight_jobs(const Study& study, const std::filesyste
         if (stage.kind == "bisection" && stage.bisection.stop_when_certain)
           set_dotted(job, "protocol.relax.stop_when_certain", true);
         auto file = scratch / fmt::format("preflight-{}.json", checked);
-        write_file_atomically(file, job.dump(2));
+        contract::write_file_atomically(file, job.dump(2));
         auto [rc, msg] = validate(worker, file, scratch / "preflight.err");
         std::filesystem::remove(file);
         if (rc == 0) continue;

@@ -6,11 +6,11 @@
 
 #include <cmath>
 
+#include "contract/atomic_file.hpp"
 #include "exec/attempt_verdict.hpp"
 #include "exec/local_executor.hpp"
 #include "sched/build_info.hpp"
 #include "store/result_file.hpp"
-#include "util/atomic_file.hpp"
 #include "util/clock.hpp"
 #include "util/json_path.hpp"
 
@@ -230,7 +230,7 @@ bool Scheduler::launch_next() {
     // stopped).
     nlohmann::json spec = job->spec;
     if (resume) spec["protocol"]["start"] = {{"kind", "checkpoint"}, {"path", resume->string()}};
-    write_file_atomically(r.job_file, spec.dump(2) + "\n");
+    contract::write_file_atomically(r.job_file, spec.dump(2) + "\n");
     info = executor_.launch(r);
   } catch (const std::exception& e) {
     // Disk full, a read-only or vanished runs directory: nothing the job did wrong. The
