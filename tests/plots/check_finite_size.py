@@ -25,15 +25,18 @@ with tempfile.TemporaryDirectory() as tmp:
     # Only what the plot reads, with v_table present so that tools/plot accepts the file.
     db.executescript("""
       CREATE TABLE v_table (x);
-      CREATE TABLE v_ensembles (material, force_law, friction, rate, n, n_seeds, phi_c_mean,
-        phi_c_ci68, window_width, window_unresolved, phi_half, phi_half_ci68, contradictions);
+      CREATE TABLE studies (name, version);
+      INSERT INTO studies VALUES ('fs', 1);
+      CREATE TABLE v_ensembles (study, version, material, force_law, friction, rate, n, n_seeds,
+        phi_c_mean, phi_c_ci68, window_width, window_unresolved, phi_half, phi_half_ci68,
+        contradictions);
     """)
     rnd = random.Random(4)
     for n in (500, 1000, 2000, 4000, 10000):
         err = 0.02 * n ** -0.5
         phi = PHI_INF - A * n ** -X + rnd.gauss(0, err)
-        db.execute("INSERT INTO v_ensembles VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)",
-                   ("silicone_droplets", "emulsion_nonlinear", 0, 0.015, n, 3, phi, err,
+        db.execute("INSERT INTO v_ensembles VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+                   ("fs", 1, "silicone_droplets", "emulsion_nonlinear", 0, 0.015, n, 3, phi, err,
                     0.2 * n ** -0.5, 0, phi, err, 1 if n == 500 else 0))
     db.commit()
     db.close()

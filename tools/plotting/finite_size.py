@@ -23,7 +23,9 @@ def load_ensembles(db):
     rows = db.execute(
         "SELECT material, force_law, friction, rate, n, n_seeds, phi_c_mean, phi_c_ci68,"
         " window_width, window_unresolved, phi_half, phi_half_ci68, contradictions"
-        " FROM v_ensembles WHERE phi_c_mean IS NOT NULL AND n IS NOT NULL").fetchall()
+        " FROM v_ensembles e WHERE phi_c_mean IS NOT NULL AND n IS NOT NULL"
+        # Each study's latest version: an earlier one is what it replaced.
+        " AND version = (SELECT MAX(s.version) FROM studies s WHERE s.name = e.study)").fetchall()
     groups = defaultdict(list)
     for r in rows:
         scene = {"material": r[0] or "", "force_law": r[1] or "",
