@@ -64,6 +64,12 @@ def fit_limit(points, x_grid=X_GRID):
         if best is None or chi2 < best["chi2"]:
             best = dict(chi2=chi2, x=x, phi_inf=coef[0], a=coef[1],
                         se_lin=math.sqrt(max(cov[0, 0], 0)))
+    # A constant, the model without any N dependence, to compare the power law with.
+    w = 1 / s ** 2
+    mean = float((w * y).sum() / w.sum())
+    best["constant"] = mean
+    best["constant_se"] = float(1 / math.sqrt(w.sum()))
+    best["constant_chi2"] = float((((y - mean) / s) ** 2).sum())
     near = [phi for chi2, _, phi in profile if chi2 <= best["chi2"] + 1]
     spread = (max(near) - min(near)) / 2 if near else 0.0
     best["se"] = math.hypot(best["se_lin"], spread)
@@ -106,12 +112,20 @@ def plot_finite_size(out, db, name="finite_size"):
         fit["x_on_edge"] = fit["x"] in (X_GRID[0], X_GRID[-1])
         results[(system, rate)] = dict(limit=fit, width=fit_width(pts), points=pts)
         nn = np.logspace(math.log10(min(n)), math.log10(max(n) * 3), 100)
-        ax_phi.plot(nn, fit["phi_inf"] - fit["a"] * nn ** -fit["x"], "-", color=c, lw=1)
-        ax_phi.axhline(fit["phi_inf"], color=c, ls=":", lw=0.8)
         edge = fit["x"] in (X_GRID[0], X_GRID[-1])
-        xs = f"x = {fit['x']:.2f}" + (" (on the grid's edge: x is not determined)" if edge else "")
-        ax_phi.annotate(f"phi_c(inf) = {fit['phi_inf']:.4f} ± {fit['se']:.4f}, {xs}",
-                        (0.02, fit["phi_inf"]), xycoords=("axes fraction", "data"), fontsize=7,
+        if edge:
+            # The exponent runs to the grid's edge: the data resolve no N dependence, so the
+            # limit drawn is the constant's, not an extrapolation.
+            level = fit["constant"]
+            text = (f"no N dependence resolved (x on the grid's edge); constant "
+                    f"{fit['constant']:.4f} ± {fit['constant_se']:.4f}, chi2 "
+                    f"{fit['constant_chi2']:.1f} for {len(pts) - 1} dof")
+        else:
+            level = fit["phi_inf"]
+            ax_phi.plot(nn, fit["phi_inf"] - fit["a"] * nn ** -fit["x"], "-", color=c, lw=1)
+            text = f"phi_c(inf) = {fit['phi_inf']:.4f} ± {fit['se']:.4f}, x = {fit['x']:.2f}"
+        ax_phi.axhline(level, color=c, ls=":", lw=0.8)
+        ax_phi.annotate(text, (0.02, level), xycoords=("axes fraction", "data"), fontsize=7,
                         color=c, xytext=(0, 3), textcoords="offset points")
         res = [p for p in pts if p["width"]]
         ax_w.plot([p["n"] for p in res if not p["unresolved"]],
