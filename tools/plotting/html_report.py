@@ -15,6 +15,7 @@ from .seeds import system_of
 CAPTIONS = {
     "pressure_phi": "Pressure against phi - phi_c with the power-law fit (paper Fig. 3a)",
     "z_phi": "Z - Z_c against phi - phi_c with the power-law fit (paper Fig. 3b)",
+    "pressure_natural": "Pressure in natural units (P / G for grains, P R / sigma for droplets)",
     "pressure_time": "Pressure against time across phi_c (paper Fig. 1)",
     "force_normal": "Distribution of normal forces P(f_n), pooled over a history's packings",
     "force_tangential": "Distribution of tangential forces P(f_t), pooled over a history's packings",
@@ -153,7 +154,7 @@ def figures(db, histories, fit_mode):
     """Every figure tools/plot draws, as (name, PNG bytes)."""
     from .finite_size import plot_finite_size
     from .forces import plot_forces, plot_participation
-    from .scaling import plot_scaling
+    from .scaling import plot_pressure_natural, plot_scaling
     from .structure import plot_contact_numbers, plot_plasticity, plot_rdf
     from .sweeps import plot_friction_sweep, plot_rate_sweep
     from .timeseries import plot_pressure_time
@@ -161,6 +162,7 @@ def figures(db, histories, fit_mode):
         out = Output(tmp)
         if histories:
             plot_scaling(out, histories, fit_mode)
+            plot_pressure_natural(out, db, histories, fit_mode)
             plot_pressure_time(out, histories)
             plot_forces(out, db, histories)
             plot_participation(out, histories)

@@ -60,3 +60,52 @@ def plot_scaling(out, histories, mode):
             log.legend(fontsize=7)
         log.set_title("log-log, lines: power-law fit", fontsize=9)
         out.save(fig, f"{quantity}_phi")
+
+
+def pressure_scale(db, history):
+    """The pressure unit natural to a history's contacts [Pa]: G for grains (Hertz-Mindlin),
+    sigma / R for droplets, read from what its jobs ran with; (value, label) or None."""
+    row = db.execute(
+        "SELECT json_extract(r.raw, '$.job.scene.force_law'), json_extract(r.raw, '$.job.scene.shear_modulus'),"
+        " json_extract(r.raw, '$.job.scene.surface_tension'), json_extract(r.raw, '$.job.scene.radius')"
+        " FROM job_uses u JOIN results r ON r.job_id = u.job_id WHERE u.history_id = ? LIMIT 1",
+        (history.id,)).fetchone()
+    if not row or row[0] is None:
+        return None
+    law, g, sigma, radius = row
+    if str(law).startswith("emulsion") and sigma and radius:
+        return sigma / radius, "P R / sigma"
+    if g:
+        return g, "P / G"
+    return None
+
+
+def plot_pressure_natural(out, db, histories, mode):
+    """Pressure in the units of each contact law against phi - phi_c, every history on one
+    dimensionless plot with its fit (paper Fig. 3a in reduced units)."""
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    drawn = 0
+    labels = set()
+    for i, h in enumerate(h for h in histories if h.jammed()):
+        scale = pressure_scale(db, h)
+        fit, phi, pres, _ = _series(h, mode)
+        if scale is None or fit is None:
+            continue
+        c = history_colour(i)
+        d = phi - fit["phi_c"]
+        keep = d > 0
+        ax.loglog(d[keep], pres[keep] / scale[0], "o", color=c, label=f"{h.label} ({scale[1]})")
+        x = np.geomspace(d[keep].min(), d[keep].max(), 50) if keep.any() else None
+        if x is not None:
+            ax.loglog(x, fit["a"] * x ** fit["alpha"] / scale[0], "-", color=c, lw=1)
+        labels.add(scale[1])
+        drawn += 1
+    if not drawn:
+        plt.close(fig)
+        out.skip("pressure_natural", "no history with a fit and known material constants")
+        return
+    ax.set_xlabel(f"phi - phi_c ({mode} fit)")
+    ax.set_ylabel(" or ".join(sorted(labels)))
+    ax.set_title("Pressure in natural units: P / G (grains), P R / sigma (droplets)", fontsize=9)
+    ax.legend(fontsize=7)
+    out.save(fig, "pressure_natural")
