@@ -15,7 +15,7 @@ from browser_check import report_problems
 from plot_test_support import arguments, figure_problems, finish, plot, run_study
 
 # quickstart has an emulsion and a granular mu = 0.3 history: every figure is expected
-FIGURES = ["pressure_phi", "z_phi", "pressure_time", "force_normal", "force_tangential",
+FIGURES = ["pressure_phi", "z_phi", "pressure_natural", "pressure_time", "force_normal", "force_tangential", "force_pooled",
            "gamma_pressure", "plasticity", "rdf", "contact_numbers"]
 
 

@@ -70,3 +70,65 @@ def plot_participation(out, histories):
     ax.set_ylabel("Gamma (participation number)")
     ax.legend(fontsize=7)
     out.save(fig, "gamma_pressure")
+
+
+def _scaled_forces(work_dir):
+    """|f_n| / <|f_n|> and |f_t| / <|f_t|> of one packing's contacts.csv (None if absent)."""
+    import csv
+    import os
+    path = os.path.join(work_dir or "", "contacts.csv")
+    if not work_dir or not os.path.exists(path):
+        return None
+    fn, ft = [], []
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            fn.append(np.sqrt(float(r["fn_x"]) ** 2 + float(r["fn_y"]) ** 2 + float(r["fn_z"]) ** 2))
+            ft.append(np.sqrt(float(r["ft_x"]) ** 2 + float(r["ft_y"]) ** 2 + float(r["ft_z"]) ** 2))
+    fn, ft = np.asarray(fn), np.asarray(ft)
+    out = {}
+    for kind, v in (("normal", fn), ("tangential", ft)):
+        v = v[v > 0]
+        if len(v):
+            out[kind] = v / v.mean()
+    return out
+
+
+def plot_forces_pooled(out, histories):
+    """P(f_n) and P(f_t) pooled over every jammed packing of a history, each packing's forces in
+    units of its own mean, in log-spaced bins: at N ~ 100 one packing has too few contacts for
+    the tail, and the pooled distribution is what reads (paper Figs. 5 and 6)."""
+    pooled = []
+    for h in histories:
+        per_kind = {"normal": [], "tangential": []}
+        packings = 0
+        for p in h.jammed():
+            forces = _scaled_forces(p.work_dir)
+            if not forces:
+                continue
+            packings += 1
+            for kind, v in forces.items():
+                per_kind[kind].append(v)
+        if packings:
+            pooled.append((h, packings, {k: np.concatenate(v) for k, v in per_kind.items() if v}))
+    if not pooled:
+        out.skip("force_pooled", "no contacts.csv of a jammed packing to pool")
+        return
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for ax, (kind, sym) in zip(axes, KINDS.items()):
+        for i, (h, packings, forces) in enumerate(pooled):
+            v = forces.get(kind)
+            if v is None or len(v) < 10:
+                continue
+            edges = np.geomspace(max(v.min(), 1e-4), v.max() * 1.0001, 30)
+            counts, _ = np.histogram(v, bins=edges)
+            dens = counts / (len(v) * np.diff(edges))
+            keep = counts > 0
+            mid = np.sqrt(edges[:-1] * edges[1:])
+            ax.loglog(mid[keep], dens[keep], "o", ms=4, color=history_colour(i),
+                      label=f"{h.label}: {packings} packings, {len(v)} contacts")
+        ax.set_xlabel(f"{sym} / <{sym}>")
+        ax.set_ylabel(f"P({sym})")
+        ax.set_title(f"P({sym}) pooled over each history's jammed packings, log-spaced bins",
+                     fontsize=8)
+        ax.legend(fontsize=6)
+    out.save(fig, "force_pooled")

@@ -19,6 +19,7 @@ CAPTIONS = {
     "pressure_time": "Pressure against time across phi_c (paper Fig. 1)",
     "force_normal": "Distribution of normal forces P(f_n), pooled over a history's packings",
     "force_tangential": "Distribution of tangential forces P(f_t), pooled over a history's packings",
+    "force_pooled": "P(f_n) and P(f_t) pooled over each history's packings, log-spaced bins",
     "gamma_pressure": "Participation number Gamma against pressure",
     "plasticity": "Distribution of the plasticity index P(Sigma)",
     "rdf": "Radial distribution function g(r)",
@@ -153,7 +154,7 @@ def provenance(db, study):
 def figures(db, histories, fit_mode):
     """Every figure tools/plot draws, as (name, PNG bytes)."""
     from .finite_size import plot_finite_size
-    from .forces import plot_forces, plot_participation
+    from .forces import plot_forces, plot_forces_pooled, plot_participation
     from .scaling import plot_pressure_natural, plot_scaling
     from .structure import plot_contact_numbers, plot_plasticity, plot_rdf
     from .sweeps import plot_friction_sweep, plot_rate_sweep
@@ -165,6 +166,7 @@ def figures(db, histories, fit_mode):
             plot_pressure_natural(out, db, histories, fit_mode)
             plot_pressure_time(out, histories)
             plot_forces(out, db, histories)
+            plot_forces_pooled(out, histories)
             plot_participation(out, histories)
             plot_plasticity(out, db, histories)
             plot_rdf(out, db, histories)
