@@ -5,3 +5,11 @@ add_subdirectory(fuzz)
 add_subdirectory(reliability)
 add_subdirectory(plots)
 add_subdirectory(studies)
+
+# No include climbs a layer beyond the listed debt (tools/check/layers, issue 20).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME layers_include_graph
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/check/layers --source ${CMAKE_SOURCE_DIR})
+  set_tests_properties(layers_include_graph PROPERTIES LABELS unit TIMEOUT 60)
+endif()
