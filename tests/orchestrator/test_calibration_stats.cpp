@@ -37,6 +37,18 @@ std::vector<Probe> bisect(double threshold) {
   return all;
 }
 
+// The final bracket: the highest unjammed and the lowest jammed probe.
+std::pair<double, double> bracket(const std::vector<Probe>& probes) {
+  double lo = 0.60, hi = 0.70;
+  for (const auto& p : probes) {
+    if (*p.jammed)
+      hi = std::min(hi, p.phi);
+    else
+      lo = std::max(lo, p.phi);
+  }
+  return {lo, hi};
+}
+
 struct Trial {
   std::vector<double> phi_c;          // per seed, the bisection's
   std::vector<LabelledProbe> probes;  // every probe of every seed
@@ -47,14 +59,8 @@ Trial synthetic(int seeds, std::mt19937_64& rng) {
   Trial t;
   for (int s = 0; s < seeds; ++s) {
     auto probes = bisect(kTruth + kSeedSpread * n(rng));
-    double lo = 0.60, hi = 0.70;
-    for (const auto& p : probes) {
-      if (*p.jammed)
-        hi = std::min(hi, p.phi);
-      else
-        lo = std::max(lo, p.phi);
-      t.probes.push_back({p.phi, *p.jammed, s});
-    }
+    for (const auto& p : probes) t.probes.push_back({p.phi, *p.jammed, s});
+    const auto [lo, hi] = bracket(probes);
     t.phi_c.push_back(0.5 * (lo + hi));
   }
   return t;
@@ -104,13 +110,7 @@ TEST(Calibration, EveryPlantedContradictionIsFlagged) {
     std::normal_distribution<double> n(0, 1);
     double threshold = kTruth + kSeedSpread * n(rng);
     std::vector<Probe> packings = bisect(threshold);
-    double lo = 0.60, hi = 0.70;
-    for (const auto& p : packings) {
-      if (*p.jammed)
-        hi = std::min(hi, p.phi);
-      else
-        lo = std::max(lo, p.phi);
-    }
+    const auto [lo, hi] = bracket(packings);
     // An unjammed scaling packing above phi_c and a jammed one below it.
     std::size_t first = packings.size();
     packings.push_back({hi + gap(rng), false});
