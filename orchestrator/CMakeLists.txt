@@ -22,7 +22,6 @@ add_library(jamlab_orch STATIC
   exec/spare_worker.cpp
   exec/spawn_in_group.cpp
   exec/dry_run_executor.cpp
-  exec/fake_executor.cpp
   exec/attempt_verdict.cpp
   exec/worker_binary.cpp
   exec/worker_preflight.cpp

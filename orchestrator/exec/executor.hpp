@@ -1,9 +1,9 @@
 #pragma once
 // How attempts run: the scheduler decides what runs, an Executor decides where and how.
 // Implementations: LocalExecutor (child processes), DryRunExecutor (prints what it would do),
-// FakeExecutor (tests: scripted outcomes, simulated time). A batch executor (Slurm) fits the
-// same shape: launch returns an external id, wait polls the queue, reattach finds a job from a
-// previous orchestrator by that id, and yield asks jobs to checkpoint before stopping.
+// FakeExecutor (tests/orchestrator: scripted outcomes, simulated time). A batch executor (Slurm)
+// fits the same shape: launch returns an external id, wait polls the queue, reattach finds a job
+// from a previous orchestrator by that id, and yield asks jobs to checkpoint before stopping.
 #include <chrono>
 #include <cstdint>
 #include <filesystem>

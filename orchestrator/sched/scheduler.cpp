@@ -465,7 +465,7 @@ RunSummary Scheduler::run() {
       dirty = true;
       handle(c);
       ++result.handled;
-      if (opt_.crash_after && result.handled >= *opt_.crash_after) {
+      if (opt_.stop_dead_after && opt_.stop_dead_after(result.handled)) {
         auto s = summary();
         s.handled = result.handled;
         return s;  // as if killed: no session end, attempts left running

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -35,7 +36,9 @@ struct SchedulerOptions {
   double heartbeat_s = 5;
   double stale_after_s = kStaleSessionS;  // another host's session with an older beat is dead
   std::chrono::milliseconds poll{100};
-  std::optional<int> crash_after;  // tests: stop dead after N handled attempts
+  // Asked after each handled attempt with the count so far; true stops the run at once, as if
+  // the process were killed (no session end, attempts left running). Crash tests inject it.
+  std::function<bool(int handled)> stop_dead_after;
   // Signals received (SIGINT, SIGTERM, SIGHUP). The first asks every running worker to
   // checkpoint and stop and waits for them (their attempts end yielded, and the next run
   // resumes them); the second stops the workers at once (attempts cancelled).

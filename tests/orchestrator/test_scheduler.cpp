@@ -512,7 +512,7 @@ TEST(Scheduler, StaleRunningJobsAreRequeuedWithTheNextAttempt) {
   o.host = "dead-host";
   // Dies with three attempts running: the waiting fourth job took the first one's slot before
   // that result was handled.
-  o.crash_after = 1;
+  o.stop_dead_after = test::after(1);
   h.run(first, o);
   EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM attempts WHERE state='running'"), 3);
   EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM jobs WHERE state='running'"), 3);
@@ -556,7 +556,7 @@ TEST(Scheduler, OrphanThatFinishedIsIngestedNotRerun) {
   FakeExecutor first(phi_060_ends_first);
   auto o = h.options(2);
   o.host = "dead-host";
-  o.crash_after = 1;
+  o.stop_dead_after = test::after(1);
   h.run(first, o);
   std::string running_hash = h.text("SELECT j.hash FROM jobs j WHERE state='running'");
   ASSERT_FALSE(running_hash.empty());
@@ -580,7 +580,7 @@ TEST(Scheduler, LiveProcessIsAdoptedNotRerun) {
   FakeExecutor first(phi_060_ends_first);
   auto o = h.options(2);
   o.host = "dead-host";
-  o.crash_after = 1;
+  o.stop_dead_after = test::after(1);
   h.run(first, o);
   std::string hash = h.text("SELECT hash FROM jobs WHERE state='running'");
   h.reopen();
@@ -649,7 +649,7 @@ TEST(Scheduler, InterruptedAndResumedEqualsUninterrupted) {
       auto o = parts.options(2);
       o.host = fmt::format("host-{}", session);
       o.stale_after_s = 0;
-      o.crash_after = crash_at;
+      o.stop_dead_after = test::after(crash_at);
       auto s = parts.run(e, o);
       total += s.handled;
       parts.reopen();

@@ -8,13 +8,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "exec/fake_executor.hpp"
 #include "exec/local_executor.hpp"
+#include "orchestrator/fake_executor.hpp"
 #include "util/clock.hpp"
 
 namespace jamlab::orch::test {
@@ -68,6 +69,11 @@ class ManualClock : public Clock {
  private:
   double t_ = now_seconds();
 };
+
+// A stop_dead_after hook (SchedulerOptions) that kills the run once n attempts are handled.
+inline std::function<bool(int)> after(int n) {
+  return [n](int handled) { return handled >= n; };
+}
 
 class TempDir {
  public:

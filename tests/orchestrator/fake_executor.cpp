@@ -1,4 +1,4 @@
-#include "exec/fake_executor.hpp"
+#include "orchestrator/fake_executor.hpp"
 
 #include <fstream>
 
