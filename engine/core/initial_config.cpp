@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "core/errors.hpp"
+#include "contract/worker_errors.hpp"
 #include "core/random_stream.hpp"
 #include "core/spatial_order.hpp"
 #include "measure/packing_io.hpp"

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <limits>
 
-#include "core/errors.hpp"
+#include "contract/worker_errors.hpp"
 #include "core/json_fields.hpp"
 #include "core/scene_physics.hpp"
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/errors.hpp"
+#include "contract/worker_errors.hpp"
 
 namespace jamlab {
 

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <functional>
 
+#include "contract/worker_errors.hpp"
 #include "core/checkpoint.hpp"
-#include "core/errors.hpp"
 #include "core/fire_minimizer.hpp"
 #include "core/force_laws.hpp"
 #include "core/heartbeat.hpp"

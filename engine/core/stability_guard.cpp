@@ -3,7 +3,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "core/errors.hpp"
+#include "contract/worker_errors.hpp"
 
 namespace jamlab {
 

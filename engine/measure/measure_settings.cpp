@@ -5,7 +5,7 @@
 #include <map>
 #include <string>
 
-#include "core/errors.hpp"
+#include "contract/worker_errors.hpp"
 #include "measure/json_nullable.hpp"
 
 namespace jamlab::measure {

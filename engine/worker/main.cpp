@@ -15,7 +15,7 @@
 #include <variant>
 #include <vector>
 
-#include "core/errors.hpp"
+#include "contract/worker_errors.hpp"
 #include "core/job.hpp"
 #include "core/run_job.hpp"
 #include "jamlab/version.hpp"

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "core/errors.hpp"
+#include "contract/worker_errors.hpp"
 #include "core/job.hpp"
 #include "core/run_job.hpp"
 #include "core/scene_physics.hpp"

@@ -1,7 +1,7 @@
 // Bad jobs are refused with a message that names the field and the value.
 #include <gtest/gtest.h>
 
-#include "core/errors.hpp"
+#include "contract/worker_errors.hpp"
 #include "core/job.hpp"
 
 namespace jamlab {

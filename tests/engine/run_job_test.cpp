@@ -8,8 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "contract/worker_errors.hpp"
 #include "core/checkpoint.hpp"
-#include "core/errors.hpp"
 #include "measure/packing_io.hpp"
 #include "temp_dir.hpp"
 

@@ -9,7 +9,7 @@
 #include <limits>
 #include <string>
 
-#include "core/errors.hpp"
+#include "contract/worker_errors.hpp"
 #include "core/job.hpp"
 #include "fuzz_util.hpp"
 #include "measure/measure_settings.hpp"

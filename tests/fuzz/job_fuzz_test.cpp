@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "core/errors.hpp"
+#include "contract/worker_errors.hpp"
 #include "core/job.hpp"
 #include "fuzz_util.hpp"
 #include "measure/measure_settings.hpp"

@@ -8,7 +8,7 @@
 #include <random>
 #include <sstream>
 
-#include "core/errors.hpp"
+#include "contract/worker_errors.hpp"
 #include "lattices.hpp"
 #include "measure/analyze_command.hpp"
 #include "measure/packing_io.hpp"

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "core/errors.hpp"
+#include "contract/worker_errors.hpp"
 #include "measure/measure_settings.hpp"
 
 namespace jamlab::measure {

@@ -3,7 +3,7 @@
 // use). Each is refused with a message that names the field and the value.
 #include <gtest/gtest.h>
 
-#include "core/errors.hpp"
+#include "contract/worker_errors.hpp"
 #include "core/job.hpp"
 #include "reliability_support.hpp"
 #include "study/study_error.hpp"

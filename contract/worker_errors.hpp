@@ -1,5 +1,7 @@
 #pragma once
-// Error kinds the worker tells apart by exit code (docs/worker-contract.md).
+// Error kinds the worker tells apart by exit code (docs/worker-contract.md): part of the
+// contract, so that every layer of the worker can raise them and the orchestrator can read
+// what they mean.
 #include <stdexcept>
 #include <string>
 #include <utility>
