@@ -20,17 +20,6 @@ BisectionController::BisectionController(const StudyContext& ctx, const Stage& s
   params_ = {b.lo, b.hi, b.tolerance, b.max_probes, b.probes_per_round, b.verify_bracket};
 }
 
-// A probe's job is its history's at a phi; with the stage's stop_when_certain its relaxation
-// stops once the answer is certain. Scaling jobs, which read the history from the database,
-// relax in full: their pressure and Z are measurements, not answers.
-nlohmann::json BisectionController::probe_history(nlohmann::json spec) const {
-  if (stage_.bisection.stop_when_certain) {
-    set_dotted(spec, "protocol.relax.stop_when_certain", true);
-    spec = canonicalize(spec);
-  }
-  return spec;
-}
-
 std::vector<BisectionController::Row> BisectionController::load(Store& store, std::int64_t stage_id,
                                                                 bool running_only) {
   std::vector<Row> rows;
@@ -52,7 +41,7 @@ std::vector<BisectionController::Row> BisectionController::load(Store& store, st
     r.state.phi_c = q.opt_real(7);
     r.state.anomalies = static_cast<int>(q.int64(8));
     r.state.message = q.opt_text(9).value_or("");
-    r.history_spec = probe_history(nlohmann::json::parse(q.text(10)));
+    r.history_spec = orch::probe_history(stage_, nlohmann::json::parse(q.text(10)));
     r.label = q.text(11);
     rows.push_back(std::move(r));
   }
@@ -200,7 +189,7 @@ void BisectionController::start(Store& store, std::int64_t stage_id) {
     row.id = store.db().last_insert_id();
     row.history_id = hid;
     row.state = out.state;
-    row.history_spec = probe_history(h.spec);
+    row.history_spec = orch::probe_history(stage_, h.spec);
     row.label = h.label;
     store.event("bisection.started",
                 {{"history", h.label},

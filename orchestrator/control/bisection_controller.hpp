@@ -36,7 +36,6 @@ class BisectionController : public StageController {
   // writes checkpoints at kBranchMarks phis in [lo, hi); probe_spec turns a phi into the
   // trunk itself, a job starting from the trunk's checkpoint just below phi, or (no trunk
   // result yet, or its checkpoint file is gone) a job compressing from scratch.
-  nlohmann::json probe_history(nlohmann::json spec) const;
   nlohmann::json trunk_spec(const Row& row) const;
   nlohmann::json probe_spec(Store& store, const Row& row, double phi, nlohmann::json* branch) const;
   std::vector<Row> load(Store& store, std::int64_t stage_id, bool running_only);

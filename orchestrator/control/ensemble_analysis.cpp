@@ -21,8 +21,7 @@ bool held_on_bound(const FitRow& f) {
 }
 
 // Bootstrap and verdict for one history's fits, once both are written.
-void assess_history(AnalysisStore& as, const HistoryEstimate& h) {
-  std::vector<FitRow> rows = as.fits(h.id);
+void assess_history(AnalysisStore& as, const HistoryEstimate& h, const std::vector<FitRow>& rows) {
   if (rows.empty()) return;
   bool pending = false;
   for (const auto& r : rows) pending = pending || !r.assessed;
@@ -56,12 +55,13 @@ void assess_history(AnalysisStore& as, const HistoryEstimate& h) {
 }
 
 std::string fingerprint(const std::vector<HistoryEstimate>& members, AnalysisStore& as,
+                        const std::map<std::int64_t, std::vector<FitRow>>& fits_of,
                         std::vector<std::vector<PackingOutcome>>& probes,
                         std::vector<std::vector<FitRow>>& fits) {
   std::string s;
   for (const auto& h : members) {
     probes.push_back(as.probe_outcomes(h.id));
-    fits.push_back(as.fits(h.id));
+    fits.push_back(fits_of.at(h.id));
     s += fmt::format("{}:{}:{}:{}:{}:{};", h.id, h.status, h.phi_c.value_or(-1),
                      probes.back().size(), fits.back().size(), h.contradictions);
   }
@@ -89,9 +89,12 @@ void EnsembleAnalysis::reconcile(Store& store) {
     const Stage* stage = ctx_.study->stage(name);
     if (!stage) continue;
     std::map<std::string, std::vector<HistoryEstimate>> groups;
+    // Each history's fits are read once a pass, for the verdict and for the fingerprint.
+    std::map<std::int64_t, std::vector<FitRow>> fits_of;
     for (auto& h : as.histories(stage_id)) {
       if (h.status == "running") continue;
-      assess_history(as, h);
+      fits_of[h.id] = as.fits(h.id);
+      assess_history(as, h, fits_of[h.id]);
       groups[ensemble_key(h.spec)].push_back(std::move(h));
     }
     for (const auto& [key, members] : groups) {
@@ -100,7 +103,7 @@ void EnsembleAnalysis::reconcile(Store& store) {
       EnsembleRow e;
       e.stage_id = stage_id;
       e.key = key;
-      e.fingerprint = fingerprint(members, as, probes, fits);
+      e.fingerprint = fingerprint(members, as, fits_of, probes, fits);
       if (as.ensemble_fingerprint(stage_id, key) == e.fingerprint) continue;
       e.label = ensemble_label(members.front().label);
       e.seeds = nlohmann::json::array();

@@ -11,7 +11,6 @@
 #include "contract/atomic_file.hpp"
 #include "study/job_builder.hpp"
 #include "util/canonical_json.hpp"
-#include "util/json_path.hpp"
 
 extern char** environ;
 
@@ -57,10 +56,7 @@ std::vector<std::string> preflight_jobs(const Study& study, const std::filesyste
       std::vector<std::optional<double>> phis = {h.phi};
       if (stage.kind == "bisection") phis = {stage.bisection.lo, stage.bisection.hi};
       for (const auto& phi : phis) {
-        auto job = phi ? job_at_phi(h.spec, *phi) : h.spec;
-        // Probes run with the stage's stop_when_certain (BisectionController::probe_history).
-        if (stage.kind == "bisection" && stage.bisection.stop_when_certain)
-          set_dotted(job, "protocol.relax.stop_when_certain", true);
+        auto job = phi ? job_at_phi(probe_history(stage, h.spec), *phi) : h.spec;
         auto file = scratch / fmt::format("preflight-{}.json", checked);
         contract::write_file_atomically(file, job.dump(2));
         auto [rc, msg] = validate(worker, file, scratch / "preflight.err");

@@ -38,3 +38,13 @@ nlohmann::json job_at_phi(const nlohmann::json& history_spec, double phi) {
 }
 
 }  // namespace jamlab::orch
+
+namespace jamlab::orch {
+
+nlohmann::json probe_history(const Stage& stage, nlohmann::json history_spec) {
+  if (stage.kind != "bisection" || !stage.bisection.stop_when_certain) return history_spec;
+  set_dotted(history_spec, "protocol.relax.stop_when_certain", true);
+  return canonicalize(history_spec);
+}
+
+}  // namespace jamlab::orch

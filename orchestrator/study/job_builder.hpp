@@ -23,4 +23,9 @@ HistorySpec make_history(const Study& study, const nlohmann::json& overrides, in
 
 nlohmann::json job_at_phi(const nlohmann::json& history_spec, double phi);
 
+// A bisection probe's history: with the stage's stop_when_certain its relaxation stops once the
+// answer is certain. Scaling jobs keep the history as stored: their pressure and Z are
+// measurements, not answers.
+nlohmann::json probe_history(const Stage& stage, nlohmann::json history_spec);
+
 }  // namespace jamlab::orch
