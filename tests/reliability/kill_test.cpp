@@ -102,7 +102,9 @@ TEST(Reliability, SigkillAtSeededMomentsEqualsUninterrupted) {
     const bool kill_this = kills < target_kills;
     const bool by_time = std::uniform_int_distribution<int>(0, 3)(rng) == 0;
     const long long left = std::max<long long>(events_total - before, 8);
-    const long long span = std::max<long long>(2, 2 * left / std::max(1, target_kills - kills));
+    // Half the even share of what is left, so that the study cannot end before the kills do
+    // on a fast, idle machine (workers go on while jamlab is dead).
+    const long long span = std::max<long long>(2, left / std::max(1, 2 * (target_kills - kills)));
     const long long more = std::uniform_int_distribution<long long>(1, span)(rng);
     const auto offset = std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 400)(rng));
     const auto jitter = std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 40)(rng));
