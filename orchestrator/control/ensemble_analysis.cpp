@@ -91,8 +91,9 @@ void EnsembleAnalysis::reconcile(Store& store) {
     std::map<std::string, std::vector<HistoryEstimate>> groups;
     // Each history's fits are read once a pass, for the verdict and for the fingerprint.
     std::map<std::int64_t, std::vector<FitRow>> fits_of;
+    // Running histories count too: every ensemble then gets its row at the first pass, in key
+    // order, so its id does not depend on which history happens to finish first.
     for (auto& h : as.histories(stage_id)) {
-      if (h.status == "running") continue;
       fits_of[h.id] = as.fits(h.id);
       assess_history(as, h, fits_of[h.id]);
       groups[ensemble_key(h.spec)].push_back(std::move(h));

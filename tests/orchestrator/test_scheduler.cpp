@@ -305,6 +305,27 @@ TEST(Scheduler, SeedsFormOneEnsembleWithAnErrorBar) {
   EXPECT_EQ(h.text("SELECT updated_at || fingerprint FROM ensembles"), before);
 }
 
+// An ensemble's id is a foreign key in v_phi_c: it must not depend on which history finishes
+// first, or a study killed and resumed differs from one run straight through.
+TEST(Scheduler, EnsembleIdsFollowTheirKeysNotWhoFinishesFirst) {
+  Harness h(test::small_study());
+  FakeExecutor exec([](const json& j, int a) {
+    auto o = test::fake_ok(j, a);
+    if (j["scene"]["force_law"] == "emulsion_linear") o.ticks = 8;  // first by key, last done
+    return o;
+  });
+  h.run(exec);
+  ASSERT_EQ(h.scalar("SELECT COUNT(*) FROM ensembles"), 2);
+  // The premise: the hertz_mindlin history finished first.
+  EXPECT_NE(h.text("SELECT json_extract(detail, '$.history') FROM events WHERE kind LIKE 'fit.%'"
+                   " ORDER BY id LIMIT 1")
+                .find("hertz_mindlin"),
+            std::string::npos);
+  EXPECT_EQ(h.text("SELECT group_concat(json_extract(key, '$.scene.force_law')) FROM"
+                   " (SELECT key FROM ensembles ORDER BY id)"),
+            "emulsion_linear,hertz_mindlin");
+}
+
 TEST(Scheduler, StopWhenCertainReachesTheProbesOnly) {
   json s = test::small_study();
   s["stages"][0]["stop_when_certain"] = true;

@@ -178,7 +178,15 @@ inline std::vector<std::string> study_fingerprint(const fs::path& file) {
       "SELECT h.hash, p.round, p.phi, j.hash, p.jammed, p.anomaly FROM bisection_probes p"
       " JOIN bisections b ON b.id=p.bisection_id JOIN histories h ON h.id=b.history_id"
       " JOIN jobs j ON j.id=p.job_id ORDER BY h.hash, p.round, p.phi");
-  add("phi_c", "SELECT * FROM v_phi_c ORDER BY 1, 2, 3");
+  add("phi_c", "SELECT * FROM v_phi_c ORDER BY 1, 2, 3, 4");
+  add("ensemble",
+      "SELECT s.name, e.key, e.label, e.fingerprint, e.n_seeds, e.seeds, e.phi_c_mean, e.phi_c_sd,"
+      " e.phi_c_se, e.phi_c_ci68, e.phi_half, e.phi_half_se, e.phi_half_ci68, e.window_width,"
+      " e.window_unresolved, e.window_message, e.n_probes, e.fit_status, e.fit_message, e.z_c,"
+      " e.z_c_se, e.alpha, e.alpha_se, e.beta, e.beta_se, e.n_points, e.boot_replicates,"
+      " e.z_c_lo, e.z_c_hi, e.alpha_lo, e.alpha_hi, e.beta_lo, e.beta_hi, e.contradictions,"
+      " (SELECT group_concat(history_id) FROM ensemble_members m WHERE m.ensemble_id = e.id)"
+      " FROM ensembles e JOIN stages s ON s.id = e.stage_id ORDER BY s.name, e.key");
   std::map<std::string, std::string> hash_of;
   for (auto& r : db.rows("SELECT id, hash FROM jobs")) {
     auto bar = r.find('|');
