@@ -47,7 +47,8 @@ System prepared(const Scene& scene, const std::string& cache_dir, JobSpec* spec)
   if (!std::filesystem::exists(path)) {
     spdlog::info("preparing {} (cached in {})", scene.name, dir);
     const RunOutcome out = run_job(*spec, dir);
-    if (out.status == "unstable") throw std::runtime_error(scene.name + ": " + out.message);
+    if (out.status == contract::ResultStatus::unstable)
+      throw std::runtime_error(scene.name + ": " + out.message);
   }
   return read_checkpoint(path);
 }

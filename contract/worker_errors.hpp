@@ -6,6 +6,8 @@
 #include <string>
 #include <utility>
 
+#include "contract/unstable_cause.hpp"
+
 namespace jamlab {
 
 // The JSON path of `key` inside `parent` ("scene" + "radius" -> "scene.radius"). A key that is
@@ -38,19 +40,17 @@ class InputError : public std::runtime_error {
 };
 
 // The integration became meaningless; carries the step so the user can see where it failed,
-// and a cause code that a stability map can chart: "time_step" (omega_max dt >= 2, caught
-// before any garbage), "overlap" (xi / R beyond the model's validity), "runaway" (a particle
-// crossed a tenth of a radius in one step), "non_finite" (NaN or infinity).
+// and the cause (contract/unstable_cause.hpp) that a stability map can chart.
 class UnstableError : public std::runtime_error {
  public:
-  UnstableError(long long step, std::string cause, const std::string& message)
-      : std::runtime_error(message), step_(step), cause_(std::move(cause)) {}
+  UnstableError(long long step, contract::UnstableCause cause, const std::string& message)
+      : std::runtime_error(message), step_(step), cause_(cause) {}
   long long step() const { return step_; }
-  const std::string& cause() const { return cause_; }
+  contract::UnstableCause cause() const { return cause_; }
 
  private:
   long long step_;
-  std::string cause_;
+  contract::UnstableCause cause_;
 };
 
 }  // namespace jamlab

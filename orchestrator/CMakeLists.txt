@@ -11,6 +11,7 @@ add_library(jamlab_orch STATIC
   util/json_path.cpp
   util/clock.cpp
   study/study_parser.cpp
+  study/slurm_settings.cpp
   study/job_builder.cpp
   logic/bisection.cpp
   logic/power_law_fit.cpp
@@ -30,7 +31,6 @@ add_library(jamlab_orch STATIC
   exec/slurm_commands.cpp
   exec/batch_script.cpp
   exec/slurm_executor.cpp
-  store/result_file.cpp
   store/event_log.cpp
   store/study_registry.cpp
   store/job_store.cpp

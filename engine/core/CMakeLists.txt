@@ -19,5 +19,5 @@ add_library(jamlab_core STATIC
   trajectory_dump.cpp)
 target_include_directories(jamlab_core PUBLIC ${PROJECT_SOURCE_DIR}/engine
   ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(jamlab_core PUBLIC jamlab_measure nlohmann_json::nlohmann_json
+target_link_libraries(jamlab_core PUBLIC jamlab_contract jamlab_measure nlohmann_json::nlohmann_json
   spdlog::spdlog OpenMP::OpenMP_CXX)

@@ -11,6 +11,9 @@
 
 namespace jamlab {
 
+using contract::RelaxMethod;
+using contract::StartKind;
+
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -95,8 +98,8 @@ SceneSpec parse_scene(JsonFields f) {
 
 StartSpec parse_start(JsonFields f, const std::string& base_dir) {
   StartSpec st;
-  st.kind = f.choice("kind", "random", {"random", "extxyz", "checkpoint"});
-  if (st.kind != "random") {
+  st.kind = f.enum_choice("kind", StartKind::random, contract::kStartKindNames);
+  if (st.kind != StartKind::random) {
     st.path = f.text("path", std::nullopt);
     if (st.path.empty()) throw InputError(f.path("path"), "must not be empty");
     std::filesystem::path p(st.path);
@@ -132,7 +135,7 @@ ProtocolSpec parse_protocol(JsonFields f, const SceneSpec& scene, const std::str
                  {rate_unit_name(RateUnit::kEdgeSpeed), rate_unit_name(RateUnit::kStrainRate),
                   rate_unit_name(RateUnit::kDimensionless)}));
     p.checkpoint_phi = f.number_list("checkpoint_phi", 0, kPhiMax, true, true);
-    if (p.start.kind == "random" && p.phi <= p.phi_start)
+    if (p.start.kind == StartKind::random && p.phi <= p.phi_start)
       throw InputError(f.path("phi"), "target " + describe(f.raw("phi")) +
                                           " must exceed phi_start " + std::to_string(p.phi_start));
     JsonFields r = f.object("relax");
@@ -141,20 +144,20 @@ ProtocolSpec parse_protocol(JsonFields f, const SceneSpec& scene, const std::str
     p.relax.max_steps = r.integer("max_steps", 1'000'000, 0, 1'000'000'000'000);
     p.relax.pressure_floor = r.number("pressure_floor", default_pressure_floor(scene), 0, kInf);
     p.relax.kinetic_floor = r.number("kinetic_floor", default_kinetic_floor(scene), 0, kInf);
-    p.relax.method = r.choice("method", "damped_md", {"damped_md", "fire"});
-    if (p.relax.method == "fire" && scene.frictional())
+    p.relax.method = r.enum_choice("method", RelaxMethod::damped_md, contract::kRelaxMethodNames);
+    if (p.relax.method == RelaxMethod::fire && scene.frictional())
       throw InputError(r.path("method"),
                        "\"fire\" minimises an energy, which frictional (path-dependent) contacts "
                        "do not have; use \"damped_md\" or friction 0");
     p.relax.force_tolerance = r.number("force_tolerance", 1e-6, 0, 1, true, false);
     p.relax.stop_on_creep = r.boolean("stop_on_creep", false);
-    if (p.relax.stop_on_creep && p.relax.method == "fire")
+    if (p.relax.stop_on_creep && p.relax.method == RelaxMethod::fire)
       throw InputError(r.path("stop_on_creep"),
                        "true watches damped MD's pressure over relax.window; FIRE stops on its "
                        "own criteria, so use \"damped_md\" or leave stop_on_creep false");
     p.relax.stop_when_certain = r.boolean("stop_when_certain", false);
     p.relax.certain_tolerance = r.number("certain_tolerance", 1e-2, 0, 1, true, false);
-    if (p.relax.stop_when_certain && p.relax.method == "fire")
+    if (p.relax.stop_when_certain && p.relax.method == RelaxMethod::fire)
       throw InputError(r.path("stop_when_certain"),
                        "true watches damped MD's pressure and contact network over relax.window; "
                        "use \"damped_md\" or leave stop_when_certain false");
@@ -259,7 +262,7 @@ nlohmann::json JobSpec::resolved() const {
                        {"max_overlap_ratio", p.max_overlap_ratio},
                        {"checkpoint_end", p.checkpoint_end}};
   if (p.dt > 0) pr["dt"] = p.dt;
-  nlohmann::json st = {{"kind", p.start.kind}};
+  nlohmann::json st = {{"kind", contract::name(p.start.kind)}};
   if (!p.start.path.empty()) st["path"] = p.start.path;
   pr["start"] = st;
   if (p.kind == "compress_relax") {
@@ -272,7 +275,7 @@ nlohmann::json JobSpec::resolved() const {
                    {"max_steps", p.relax.max_steps},
                    {"pressure_floor", p.relax.pressure_floor},
                    {"kinetic_floor", p.relax.kinetic_floor},
-                   {"method", p.relax.method},
+                   {"method", contract::name(p.relax.method)},
                    {"force_tolerance", p.relax.force_tolerance},
                    {"stop_on_creep", p.relax.stop_on_creep},
                    {"stop_when_certain", p.relax.stop_when_certain},

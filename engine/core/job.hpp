@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "contract/relax_method.hpp"
+#include "contract/start_kind.hpp"
 #include "core/compression_rate.hpp"
 
 namespace jamlab {
@@ -33,21 +35,21 @@ struct SceneSpec {
 };
 
 struct RelaxSpec {
-  std::string method = "damped_md";  // damped_md (the paper's) | fire (frictionless only)
-  double force_tolerance = 1e-6;     // fire: residual force / mean contact force at the end
-  long long window = 20000;          // steps over which the pressure must stay put
-  double tolerance = 1e-3;           // allowed relative spread of the pressure over the window
-  long long max_steps = 1000000;     // then status not_converged
-  double pressure_floor = 0;         // [Pa] below it the pressure counts as zero
-  double kinetic_floor = 0;          // [J per particle] below it the packing is at rest
-  bool stop_on_creep = false;        // stop a hypostatic packing losing pressure (monitor)
+  contract::RelaxMethod method = contract::RelaxMethod::damped_md;
+  double force_tolerance = 1e-6;  // fire: residual force / mean contact force at the end
+  long long window = 20000;       // steps over which the pressure must stay put
+  double tolerance = 1e-3;        // allowed relative spread of the pressure over the window
+  long long max_steps = 1000000;  // then status not_converged
+  double pressure_floor = 0;      // [Pa] below it the pressure counts as zero
+  double kinetic_floor = 0;       // [J per particle] below it the packing is at rest
+  bool stop_on_creep = false;     // stop a hypostatic packing losing pressure (monitor)
   // Stop as soon as the classification is certain (monitor): bisection probes need only it.
   bool stop_when_certain = false;
   double certain_tolerance = 1e-2;  // pressure spread over a window a rigid network may keep
 };
 
 struct StartSpec {
-  std::string kind = "random";  // random | extxyz | checkpoint
+  contract::StartKind kind = contract::StartKind::random;
   std::string path;
 };
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "contract/enum_names.hpp"
 #include "contract/worker_errors.hpp"
 
 namespace jamlab {
@@ -31,6 +32,14 @@ class JsonFields {
   bool boolean(const std::string& key, std::optional<bool> fallback);
   std::string choice(const std::string& key, std::optional<std::string> fallback,
                      const std::vector<std::string>& allowed);
+  // One of a contract enum's names, read as the enum.
+  template <class E, std::size_t K>
+  E enum_choice(const std::string& key, E fallback,
+                const std::array<contract::EnumName<E>, K>& names) {
+    std::vector<std::string> allowed;
+    for (const auto& n : names) allowed.push_back(n.name);
+    return *contract::parse_in(names, choice(key, contract::name_in(names, fallback), allowed));
+  }
   std::string text(const std::string& key, std::optional<std::string> fallback);
   std::vector<double> number_list(const std::string& key, double lo, double hi, bool lo_open,
                                   bool hi_open);

@@ -26,14 +26,19 @@
 
 namespace jamlab {
 
+using contract::Classification;
+using contract::RelaxMethod;
+using contract::ResultStatus;
+using contract::StartKind;
+
 namespace {
 
 System initial_system(const JobSpec& job, double dt) {
   const StartSpec& st = job.protocol.start;
   System sys;
-  if (st.kind == "random") {
+  if (st.kind == StartKind::random) {
     random_start(job.scene, job.protocol.phi_start, sys);
-  } else if (st.kind == "extxyz") {
+  } else if (st.kind == StartKind::extxyz) {
     extxyz_start(job.scene, st.path, sys);
   } else {
     CheckpointMeta meta;
@@ -61,7 +66,7 @@ System initial_system(const JobSpec& job, double dt) {
 // protocol.max_overlap_ratio (the force law's validity), checked before any force is computed
 // so that it is the user's file, not the run, that is reported.
 void check_start_overlaps(const JobSpec& job, const System& sys) {
-  if (job.protocol.start.kind == "random") return;
+  if (job.protocol.start.kind == StartKind::random) return;
   // On a copy of positions and box: the run's own neighbour list (and the springs a
   // checkpoint hands to its first build) must not be touched before the run starts.
   System probe;
@@ -82,7 +87,7 @@ void check_start_overlaps(const JobSpec& job, const System& sys) {
   if (worst <= job.protocol.max_overlap_ratio) return;
   // extxyz: particle i is on line i + 3 (count, comment, then one line per particle).
   const std::string where =
-      job.protocol.start.kind == "extxyz"
+      job.protocol.start.kind == StartKind::extxyz
           ? " (lines " + std::to_string(wi + 3) + " and " + std::to_string(wj + 3) + ")"
           : "";
   throw InputError("protocol.start.path",
@@ -95,7 +100,7 @@ void check_start_overlaps(const JobSpec& job, const System& sys) {
 }  // namespace
 
 void check_start(const JobSpec& job) {
-  if (job.protocol.start.kind == "random") return;
+  if (job.protocol.start.kind == StartKind::random) return;
   System sys = initial_system(job, time_step(job.scene, job.protocol));
   check_start_overlaps(job, sys);
 }
@@ -156,30 +161,31 @@ void relax_with_damped_md(System& sys, const Particles& p, const RelaxSpec& spec
   const double pr = pressure_of(rep.tally, sys.box.volume());
   using V = RelaxationMonitor::Verdict;
   if (verdict == V::kJammed) {
-    out.classification = "jammed";
+    out.classification = Classification::jammed;
   } else if (verdict == V::kUnjammed) {
-    out.classification = "unjammed";
+    out.classification = Classification::unjammed;
   } else if (verdict == V::kCertainJammed) {
-    out.classification = "jammed";
+    out.classification = Classification::jammed;
     out.message = "certain (relax.stop_when_certain): rigid over the whole window, now " +
                   rigidity_text(last_count) + ", pressure spread " +
                   std::to_string(out.pressure_spread) + " within " +
                   std::to_string(spec.certain_tolerance);
   } else if (verdict == V::kCertainUnjammed) {
-    out.classification = "unjammed";
+    out.classification = Classification::unjammed;
     out.message = "certain (relax.stop_when_certain): hypostatic over the whole window, now " +
                   rigidity_text(last_count) + ", pressure falling exponentially from " +
                   std::to_string(monitor.window_first()) + " to " +
                   std::to_string(monitor.window_last()) + " Pa towards the floor";
   } else if (verdict == V::kCreep) {
-    out.classification = "unjammed";
+    out.classification = Classification::unjammed;
     out.message = "creep (relax.stop_on_creep): hypostatic over the whole window, now " +
                   rigidity_text(last_count) + ", while the pressure fell from " +
                   std::to_string(monitor.window_first()) + " to " +
                   std::to_string(monitor.window_last()) + " Pa";
   } else {
-    out.status = "not_converged";
-    out.classification = pr > spec.pressure_floor ? "jammed" : "unjammed";
+    out.status = ResultStatus::not_converged;
+    out.classification =
+        pr > spec.pressure_floor ? Classification::jammed : Classification::unjammed;
     out.message =
         "pressure still changing after relax.max_steps = " + std::to_string(spec.max_steps) +
         " steps (" +
@@ -198,13 +204,14 @@ void relax_with_fire(System& sys, VelocityVerlet<Law>& vv, const RelaxSpec& spec
   out.relax_steps = f.steps;
   using V = FireOutcome::Verdict;
   if (f.verdict == V::kExhausted) {
-    out.status = "not_converged";
+    out.status = ResultStatus::not_converged;
     out.message = "FIRE residual force " + std::to_string(f.residual) +
                   " of the mean contact force after relax.max_steps";
   }
   const double pr = f.last.tally.virial_trace / (3 * sys.box.volume());
-  out.classification =
-      f.verdict == V::kUnjammed || pr < spec.pressure_floor ? "unjammed" : "jammed";
+  out.classification = f.verdict == V::kUnjammed || pr < spec.pressure_floor
+                           ? Classification::unjammed
+                           : Classification::jammed;
 }
 
 // A packing whose pressure held still but whose contact network is hypostatic is not jammed:
@@ -212,8 +219,8 @@ void relax_with_fire(System& sys, VelocityVerlet<Law>& vv, const RelaxSpec& spec
 // phi_c the slowest modes of damped MD, and FIRE's force criterion, are both fooled by this).
 void classify_by_rigidity(RunOutcome& out) {
   out.rigidity = measure::count_rigidity(out.packing);
-  if (out.classification != "jammed" || out.rigidity.rigid()) return;
-  out.classification = "unjammed";
+  if (out.classification != Classification::jammed || out.rigidity.rigid()) return;
+  out.classification = Classification::unjammed;
   if (!out.message.empty()) out.message += "; ";
   out.message += "hypostatic: " + rigidity_text(out.rigidity) + ", so the remaining pressure " +
                  std::to_string(out.pressure) + " Pa is creep, not jamming";
@@ -320,7 +327,7 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
         }
       }
       if constexpr (!Law::kTangential) {
-        if (proto.relax.method == "fire") {
+        if (proto.relax.method == RelaxMethod::fire) {
           relax_with_fire(sys, vv, proto.relax, 2 * mean_radius, advance_hook, out);
         } else {
           relax_with_damped_md(sys, p, proto.relax, rep, advance, yielded, rigidity, out);
@@ -334,14 +341,14 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
     guard.check_time_step(stiffest_mode_omega(sys, law), sys.step);  // the state we report
   } catch (const UnstableError& e) {
     thermo.flush();
-    out.status = "unstable";
+    out.status = ResultStatus::unstable;
     out.message = e.what();
     out.unstable_step = e.step();
     out.unstable_cause = e.cause();
-    out.classification.clear();
+    out.classification.reset();
   }
-  if (out.status != "unstable" && yielded()) {
-    out.status = "yielded";
+  if (out.status != ResultStatus::unstable && yielded()) {
+    out.status = ResultStatus::yielded;
     out.message = "SIGUSR1: checkpoint written, continue from checkpoint-yield.bin";
     save("checkpoint-yield.bin", sys.phi());
   }
@@ -352,11 +359,12 @@ RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_d
   out.last = rep;
   out.list_builds = sys.list.builds();
   out.pressure = pressure_of(rep.tally, sys.box.volume());
-  if (out.status != "unstable") {
+  if (out.status != ResultStatus::unstable) {
     heartbeat.mark(sys.step, sys.phi(), "measure");
     if (thermo.last_written() != sys.step)
       thermo.write(sys, rep, out.pressure);  // the final state always has a row
-    if (proto.checkpoint_end && out.status != "yielded") save("checkpoint-end.bin", out.phi);
+    if (proto.checkpoint_end && out.status != ResultStatus::yielded)
+      save("checkpoint-end.bin", out.phi);
     out.packing = snapshot(sys, law, friction);
     classify_by_rigidity(out);
     out.extras.step = sys.step;

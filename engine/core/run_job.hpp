@@ -3,9 +3,13 @@
 // relaxation at constant volume (or a fixed number of steps), checkpoints, thermo log.
 #include <atomic>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "contract/classification.hpp"
+#include "contract/result_status.hpp"
+#include "contract/unstable_cause.hpp"
 #include "core/compression_rate.hpp"
 #include "core/integrator.hpp"
 #include "core/job.hpp"
@@ -22,11 +26,12 @@ struct CheckpointInfo {
 };
 
 struct RunOutcome {
-  std::string status = "converged";  // converged | not_converged | unstable | yielded
+  contract::ResultStatus status =
+      contract::ResultStatus::converged;  // never error: that is a throw
   std::string message;
-  std::string classification;  // jammed | unjammed | "" (run protocol, unstable)
+  std::optional<contract::Classification> classification;  // none: run protocol, unstable
   long long steps = 0, compression_steps = 0, relax_steps = 0, unstable_step = -1;
-  std::string unstable_cause;  // UnstableError::cause() when status is unstable
+  contract::UnstableCause unstable_cause{};  // UnstableError::cause() when status is unstable
   long long list_builds = 0;
   double wall_time = 0;      // [s]
   double dt = 0, t_ref = 0;  // time step and reference time [s]

@@ -15,7 +15,9 @@
 #include <variant>
 #include <vector>
 
+#include "contract/exit_code.hpp"
 #include "contract/worker_errors.hpp"
+#include "contract/worker_result.hpp"
 #include "core/job.hpp"
 #include "core/run_job.hpp"
 #include "jamlab/version.hpp"
@@ -23,9 +25,11 @@
 #include "measure/measure_all.hpp"
 #include "measure/measure_settings.hpp"
 #include "measure/packing_io.hpp"
-#include "worker/exit_codes.hpp"
 #include "worker/result_file.hpp"
 #include "worker/spare.hpp"
+
+using jamlab::contract::ExitCode;
+using jamlab::contract::ResultStatus;
 
 namespace {
 
@@ -63,8 +67,8 @@ int run_command(const std::string& job_path, const std::string& out_dir, int thr
     }
   } catch (const InputError& e) {
     spdlog::error("bad input: {}", e.what());
-    write_result(out_dir, error_json(raw_job(job_path), e.what(), e.field()));
-    return kExitBadInput;
+    contract::write_worker_result(out_dir, error_json(raw_job(job_path), e.what(), e.field()));
+    return contract::code(ExitCode::bad_input);
   }
   std::signal(SIGUSR1, on_usr1);
   RunHooks hooks;
@@ -75,11 +79,11 @@ int run_command(const std::string& job_path, const std::string& out_dir, int thr
     out = run_job(job, out_dir, hooks);
   } catch (const InputError& e) {
     spdlog::error("bad input: {}", e.what());
-    write_result(out_dir, error_json(job.resolved(), e.what(), e.field()));
-    return kExitBadInput;
+    contract::write_worker_result(out_dir, error_json(job.resolved(), e.what(), e.field()));
+    return contract::code(ExitCode::bad_input);
   }
   nlohmann::json measurements = nlohmann::json::object();
-  if (out.status != "unstable") {
+  if (out.status != ResultStatus::unstable) {
     measurements = measure::measure_all(out.packing, settings);
     measure::write_extxyz(out_dir + "/final.extxyz", out.packing, out.extras);
     measure::write_contacts_csv(out_dir + "/contacts.csv", out.packing);
@@ -87,18 +91,18 @@ int run_command(const std::string& job_path, const std::string& out_dir, int thr
   nlohmann::json result = result_json(job, out, measurements);
   result["process_wall_time"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - process_start).count();
-  write_result(out_dir, result);
-  if (out.status == "unstable") {
+  contract::write_worker_result(out_dir, result);
+  if (out.status == ResultStatus::unstable) {
     spdlog::error("unstable: {}", out.message);
-    return kExitUnstable;
+    return contract::code(ExitCode::unstable);
   }
   spdlog::info(
       "{} ({}): phi = {:.6f}, P = {:.6g} Pa, Z = {}, {} steps in {:.2f} s ({:.3g} "
       "particle-steps/s)",
-      out.status, out.classification.empty() ? "-" : out.classification, out.phi, out.pressure,
-      measurements["coordination"]["z"].dump(), out.steps, out.wall_time,
+      contract::name(out.status), out.classification ? contract::name(*out.classification) : "-",
+      out.phi, out.pressure, measurements["coordination"]["z"].dump(), out.steps, out.wall_time,
       out.wall_time > 0 ? out.steps * double(job.scene.n) / out.wall_time : 0.0);
-  return out.status == "yielded" ? kExitYielded : kExitOk;
+  return code(out.status == ResultStatus::yielded ? ExitCode::yielded : ExitCode::ok);
 }
 
 }  // namespace
@@ -142,7 +146,7 @@ int main(int argc, char** argv) {
     }
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
-    return code == 0 ? 0 : jamlab::kExitBadInput;
+    return code == 0 ? 0 : jamlab::contract::code(ExitCode::bad_input);
   }
   auto logger = spdlog::stderr_color_mt("jamlab");
   spdlog::set_default_logger(logger);
@@ -155,18 +159,18 @@ int main(int argc, char** argv) {
       jamlab::measure::parse_measure_settings(job.measure);
       jamlab::check_start(job);  // the start file, read and checked as run would
       std::cout << job.resolved().dump(2) << "\n";
-      return jamlab::kExitOk;
+      return jamlab::contract::code(ExitCode::ok);
     }
     if (*analyze) return jamlab::measure::run_analyze(run_dir, settings_path, std::cout);
   } catch (const jamlab::InputError& e) {
     spdlog::error("bad input: {}", e.what());
-    return jamlab::kExitBadInput;
+    return jamlab::contract::code(ExitCode::bad_input);
   } catch (const jamlab::measure::FileFormatError& e) {
     spdlog::error("bad input: {}", e.what());
-    return jamlab::kExitBadInput;
+    return jamlab::contract::code(ExitCode::bad_input);
   } catch (const std::exception& e) {
     spdlog::error("internal error: {}", e.what());
-    return jamlab::kExitInternal;
+    return jamlab::contract::code(ExitCode::internal);
   }
-  return jamlab::kExitOk;
+  return jamlab::contract::code(ExitCode::ok);
 }

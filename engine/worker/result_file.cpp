@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "contract/atomic_file.hpp"
 #include "jamlab/version.hpp"
 
 namespace jamlab {
@@ -18,10 +17,10 @@ nlohmann::json result_json(const JobSpec& job, const RunOutcome& out,
                            const nlohmann::json& measurements) {
   nlohmann::json r;
   r["job"] = job.resolved();
-  r["status"] = out.status;
+  r["status"] = contract::name(out.status);
   r["message"] = out.message;
-  r["classification"] =
-      out.classification.empty() ? nlohmann::json(nullptr) : nlohmann::json(out.classification);
+  r["classification"] = out.classification ? nlohmann::json(contract::name(*out.classification))
+                                           : nlohmann::json(nullptr);
   r["engine_version"] = kVersion;
   r["git_commit"] = kGitCommit;
   r["steps"] = out.steps;
@@ -46,9 +45,9 @@ nlohmann::json result_json(const JobSpec& job, const RunOutcome& out,
   r["checkpoints"] = nlohmann::json::array();
   for (const CheckpointInfo& c : out.checkpoints)
     r["checkpoints"].push_back({{"phi", c.phi}, {"step", c.step}, {"path", c.path}});
-  if (out.status == "unstable") {
+  if (out.status == contract::ResultStatus::unstable) {
     r["unstable_step"] = out.unstable_step;
-    r["unstable_cause"] = out.unstable_cause;
+    r["unstable_cause"] = contract::name(out.unstable_cause);
     return r;  // nothing from a blown-up run is reported as a result
   }
   const double volume = out.edge * out.edge * out.edge;
@@ -84,19 +83,13 @@ nlohmann::json result_json(const JobSpec& job, const RunOutcome& out,
 nlohmann::json error_json(const nlohmann::json& job, const std::string& message,
                           const std::string& field) {
   nlohmann::json r = {{"job", job},
-                      {"status", "error"},
+                      {"status", contract::name(contract::ResultStatus::error)},
                       {"message", message},
                       {"classification", nullptr},
                       {"engine_version", kVersion},
                       {"git_commit", kGitCommit}};
   if (!field.empty()) r["field"] = field;
   return r;
-}
-
-void write_result(const std::string& out_dir, const nlohmann::json& result) {
-  contract::write_file_atomically(out_dir + "/result.json", [&](std::ostream& o) {
-    o << result.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-  });
 }
 
 }  // namespace jamlab

@@ -1,6 +1,6 @@
 #pragma once
 // result.json: the job echoed back with every scalar a study needs, and the measurements.
-// Written last and atomically, so its presence means the run is complete.
+// contract::write_worker_result validates and writes it.
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -13,6 +13,5 @@ nlohmann::json result_json(const JobSpec& job, const RunOutcome& out,
                            const nlohmann::json& measurements);
 nlohmann::json error_json(const nlohmann::json& job, const std::string& message,
                           const std::string& field);
-void write_result(const std::string& out_dir, const nlohmann::json& result);
 
 }  // namespace jamlab

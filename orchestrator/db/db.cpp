@@ -73,6 +73,12 @@ Statement& Statement::bind(int i, std::string_view v) {
         "bind");
   return *this;
 }
+int Statement::parameter_index(const std::string& name) const {
+  const int i = sqlite3_bind_parameter_index(stmt_, name.c_str());
+  if (i == 0) throw DbError("bind: no parameter " + name + " in " + sqlite3_sql(stmt_));
+  return i;
+}
+
 Statement& Statement::bind_null(int i) {
   check(sqlite3_bind_null(stmt_, i), "bind");
   return *this;

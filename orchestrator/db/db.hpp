@@ -49,6 +49,12 @@ class Statement {
   Statement& bind(int i, const char* v) { return bind(i, std::string_view(v)); }
   Statement& bind(int i, const std::string& v) { return bind(i, std::string_view(v)); }
   Statement& bind_null(int i);
+  // By the name of a parameter (":phi"); an unknown name is a bug and throws naming it.
+  template <class T>
+  Statement& bind(const std::string& name, const T& v) {
+    return bind(parameter_index(name), v);
+  }
+  int parameter_index(const std::string& name) const;
   template <class T>
   Statement& bind(int i, const std::optional<T>& v) {
     return v ? bind(i, *v) : bind_null(i);

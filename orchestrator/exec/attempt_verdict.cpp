@@ -2,9 +2,16 @@
 
 #include <fmt/format.h>
 
+#include "contract/exit_code.hpp"
+
 namespace jamlab::orch {
 
-Verdict judge_attempt(const Completion& c, const std::variant<ResultFile, ResultProblem>& result) {
+using contract::exit_code_of;
+using contract::ExitCode;
+using contract::ResultStatus;
+
+Verdict judge_attempt(const Completion& c,
+                      const std::variant<WorkerResult, ResultProblem>& result) {
   Verdict v;
   auto fail = [&](std::string reason, bool permanent, std::string message) {
     v.attempt_state = "failed";
@@ -24,16 +31,18 @@ Verdict judge_attempt(const Completion& c, const std::variant<ResultFile, Result
   };
   if (c.timed_out) return fail("timed_out", false, c.message);
   if (c.hung) return fail("hung", false, c.message);
-  const ResultFile* r = std::get_if<ResultFile>(&result);
+  const WorkerResult* r = std::get_if<WorkerResult>(&result);
   std::string problem = r ? "" : std::get<ResultProblem>(result).what;
-  std::string msg = r && r->json.contains("message") && r->json["message"].is_string()
-                        ? r->json["message"].get<std::string>()
-                        : "";
-  int code = c.exit_code.value_or(-1);
+  std::string msg = r ? r->message() : "";
+  const int code = c.exit_code.value_or(-1);
+  const std::optional<ExitCode> exit = c.exit_code ? exit_code_of(code) : std::nullopt;
+  // Exit codes that say what went wrong even without a result file.
+  const bool telling =
+      exit == ExitCode::bad_input || exit == ExitCode::unstable || exit == ExitCode::internal;
 
   // A yielded worker also says so in result.json: that is how an attempt that yielded while
   // no orchestrator watched (its exit code lost) is still resumed from its checkpoint.
-  if (c.exit_code == 5 || (!c.exit_code && r && r->status == "yielded")) {
+  if (exit == ExitCode::yielded || (!c.exit_code && r && r->status == ResultStatus::yielded)) {
     v.attempt_state = "yielded";
     v.reason = "yielded";
     v.message = "the worker checkpointed and stopped on request";
@@ -45,42 +54,36 @@ Verdict judge_attempt(const Completion& c, const std::variant<ResultFile, Result
   // settle it is "unknown", never done. FAILED (a non-zero exit) and COMPLETED fall through to
   // the worker contract: its exit codes say more (exit 3, unstable, is not worth a retry).
   if (!c.batch_state.empty() && c.batch_state != "COMPLETED" && c.batch_state != "FAILED") {
-    if (c.batch_state == "unknown" && r &&
-        (r->status == "converged" || r->status == "not_converged"))
-      return succeed(msg);
+    if (c.batch_state == "unknown" && r && holds_packing(r->status)) return succeed(msg);
     return fail(c.batch_state, false, c.message);
   }
-  if (c.batch_state == "FAILED" && r == nullptr && code != 2 && code != 3 && code != 4)
+  if (c.batch_state == "FAILED" && r == nullptr && !telling)
     return fail("FAILED", false, c.message + "; result.json " + problem);
   if (r) {
-    if (r->status == "converged" || r->status == "not_converged") {
-      if (c.exit_code && code != 0)
+    if (holds_packing(r->status)) {
+      if (c.exit_code && exit != ExitCode::ok)
         return fail("internal_error", false,
-                    fmt::format("exit code {} with a {} result", code, r->status));
+                    fmt::format("exit code {} with a {} result", code, name(r->status)));
       return succeed(msg);
     }
-    if (r->status == "unstable") {
+    if (r->status == ResultStatus::unstable) {
       // The same job would blow up the same way; a retry needs a different job (smaller dt).
       v = fail("unstable", true, msg);
       v.ingest = true;
       return v;
     }
     // status error
-    if (code == 2) return fail("bad_input", true, msg);
+    if (exit == ExitCode::bad_input) return fail("bad_input", true, msg);
     return fail("internal_error", false, msg.empty() ? fmt::format("exit code {}", code) : msg);
   }
-  switch (code) {
-    case 0:
-      return fail("corrupt_result", false, "exit code 0 but result.json " + problem);
-    case 2:
-      return fail("bad_input", true, "exit code 2 (bad input); result.json " + problem);
-    case 3:
-      return fail("unstable", true, "exit code 3 (unstable); result.json " + problem);
-    case 4:
-      return fail("internal_error", false, "exit code 4 (internal error); result.json " + problem);
-    default:
-      break;
-  }
+  if (exit == ExitCode::ok)
+    return fail("corrupt_result", false, "exit code 0 but result.json " + problem);
+  if (exit == ExitCode::bad_input)
+    return fail("bad_input", true, "exit code 2 (bad input); result.json " + problem);
+  if (exit == ExitCode::unstable)
+    return fail("unstable", true, "exit code 3 (unstable); result.json " + problem);
+  if (exit == ExitCode::internal)
+    return fail("internal_error", false, "exit code 4 (internal error); result.json " + problem);
   std::string how = c.signal      ? c.message
                     : c.exit_code ? fmt::format("exit code {}", code)
                                   : (c.message.empty() ? "ended" : c.message);

@@ -4,8 +4,8 @@
 #include <optional>
 #include <string>
 
+#include "contract/worker_result.hpp"
 #include "exec/executor.hpp"
-#include "store/result_file.hpp"
 
 namespace jamlab::orch {
 
@@ -20,6 +20,9 @@ struct Verdict {
   std::string message;
 };
 
-Verdict judge_attempt(const Completion& c, const std::variant<ResultFile, ResultProblem>& result);
+using contract::ResultProblem;
+using contract::WorkerResult;
+
+Verdict judge_attempt(const Completion& c, const std::variant<WorkerResult, ResultProblem>& result);
 
 }  // namespace jamlab::orch

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "store/attempt_record.hpp"
+
 namespace jamlab::orch {
 
 struct LaunchRequest {
@@ -23,30 +25,6 @@ struct LaunchRequest {
   double timeout_s = 0;  // 0: none
   double hang_s = 0;     // kill when the heartbeat file has not changed for this long; 0: never
   std::optional<std::filesystem::path> resume_checkpoint;
-};
-
-struct LaunchInfo {
-  std::string host;
-  std::optional<std::int64_t> pid;
-  std::string external_id;         // batch system job id ("JOB" or "ARRAYJOB_INDEX"); empty locally
-  std::optional<int> array_index;  // the attempt's task in its job array
-  // Queued by launch(), submitted by the next flush() (batch executors submit arrays).
-  bool deferred = false;
-};
-
-// What a previous orchestrator recorded about an attempt it left running.
-struct AttemptRecord {
-  std::int64_t attempt_id = 0;
-  std::string job_hash;
-  int number = 1;
-  std::string executor;
-  std::string host;
-  std::optional<std::int64_t> pid;
-  std::string external_id;
-  std::filesystem::path work_dir;
-  double started_at = 0;  // epoch seconds
-  double timeout_s = 0;
-  double hang_s = 0;
 };
 
 struct Completion {

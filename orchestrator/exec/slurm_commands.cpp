@@ -8,16 +8,10 @@
 #include <stdexcept>
 
 #include "exec/slurm_state.hpp"
+#include "util/all_digits.hpp"
 
 namespace jamlab::orch {
 namespace {
-
-bool all_digits(const std::string& s) {
-  if (s.empty()) return false;
-  for (char c : s)
-    if (!std::isdigit(static_cast<unsigned char>(c))) return false;
-  return true;
-}
 
 int to_int(const std::string& s, const std::string& what) {
   if (!all_digits(s))
@@ -157,46 +151,6 @@ std::vector<SlurmJobRecord> parse_sacct(const std::string& out) {
     jobs.push_back(r);
   }
   return jobs;
-}
-
-double parse_slurm_time_s(const std::string& text) {
-  auto bad = [&](const char* why) {
-    return std::invalid_argument(
-        fmt::format("time limit '{}': {} (Slurm formats: minutes, M:S, "
-                    "H:M:S, D-H, D-H:M, D-H:M:S)",
-                    text, why));
-  };
-  std::string rest = text;
-  double days = 0;
-  auto dash = rest.find('-');
-  if (dash != std::string::npos) {
-    if (!all_digits(rest.substr(0, dash))) throw bad("days must be digits");
-    days = std::stod(rest.substr(0, dash));
-    rest = rest.substr(dash + 1);
-  }
-  std::vector<double> parts;
-  std::stringstream ss(rest);
-  std::string p;
-  while (std::getline(ss, p, ':')) {
-    if (!all_digits(p)) throw bad("expected digits");
-    parts.push_back(std::stod(p));
-  }
-  if (parts.empty() || parts.size() > 3) throw bad("expected 1 to 3 fields");
-  double s = 0;
-  if (dash != std::string::npos) {
-    // D-H, D-H:M, D-H:M:S
-    s = parts[0] * 3600 + (parts.size() > 1 ? parts[1] * 60 : 0) +
-        (parts.size() > 2 ? parts[2] : 0);
-  } else if (parts.size() == 1) {
-    s = parts[0] * 60;
-  } else if (parts.size() == 2) {
-    s = parts[0] * 60 + parts[1];
-  } else {
-    s = parts[0] * 3600 + parts[1] * 60 + parts[2];
-  }
-  s += days * 86400;
-  if (s <= 0) throw bad("must be > 0");
-  return s;
 }
 
 std::vector<std::string> sbatch_argv(const SbatchRequest& r) {

@@ -40,10 +40,6 @@ std::vector<SlurmJobRecord> parse_sacct(const std::string& out);
 // "4", "2-5", "1,3,7-9%2" -> indices; throws std::invalid_argument naming the text.
 std::vector<int> parse_task_list(const std::string& text);
 
-// Slurm time formats (sbatch --time): "M", "M:S", "H:M:S", "D-H", "D-H:M", "D-H:M:S" ->
-// seconds; throws std::invalid_argument naming the text.
-double parse_slurm_time_s(const std::string& text);
-
 struct SbatchRequest {
   std::string job_name;
   std::filesystem::path script;

@@ -10,9 +10,9 @@
 #include <thread>
 
 #include "contract/atomic_file.hpp"
+#include "contract/worker_result.hpp"
 #include "exec/batch_script.hpp"
 #include "exec/slurm_state.hpp"
-#include "store/result_file.hpp"
 #include "util/clock.hpp"
 
 namespace jamlab::orch {
@@ -203,9 +203,9 @@ std::vector<Completion> SlurmExecutor::poll() {
       }
     } else {
       // Nobody knows the job: only its result file can say it is done.
-      auto result = read_result_file(t.work_dir / "result.json");
+      auto result = contract::read_worker_result(t.work_dir / "result.json");
       if (t.unknown_since == 0) t.unknown_since = now;
-      if (std::holds_alternative<ResultFile>(result)) {
+      if (std::holds_alternative<contract::WorkerResult>(result)) {
         finished = true;
         c.batch_state = "unknown";
         c.message = fmt::format("Slurm no longer knows job {}; its result file settles it", ext);

@@ -11,7 +11,7 @@
 #include "exec/command_runner.hpp"
 #include "exec/executor.hpp"
 #include "exec/slurm_commands.hpp"
-#include "exec/slurm_settings.hpp"
+#include "study/slurm_settings.hpp"
 
 namespace jamlab::orch {
 

@@ -7,10 +7,10 @@
 #include <cmath>
 
 #include "contract/atomic_file.hpp"
+#include "contract/worker_result.hpp"
 #include "exec/attempt_verdict.hpp"
 #include "exec/local_executor.hpp"
 #include "sched/build_info.hpp"
-#include "store/result_file.hpp"
 #include "util/clock.hpp"
 #include "util/json_path.hpp"
 
@@ -26,9 +26,9 @@ Scheduler::Scheduler(Db& db, const Study& study, Executor& executor, SchedulerOp
 }
 
 void Scheduler::register_study() {
-  ctx_.study_id = store_.register_study(study_, opt_.allow_new_version);
+  ctx_.study_id = store_.register_study(study_.record(), opt_.allow_new_version);
   for (const auto& s : study_.stages)
-    ctx_.stage_ids[s.name] = store_.ensure_stage(ctx_.study_id, s);
+    ctx_.stage_ids[s.name] = store_.ensure_stage(ctx_.study_id, s.record());
   controllers_ = make_controllers(ctx_);
 }
 
@@ -56,11 +56,11 @@ void Scheduler::open_session() {
 
 void Scheduler::finish_attempt(std::int64_t attempt_id, std::int64_t job_id, const Completion& c,
                                const std::filesystem::path& work_dir) {
-  auto result = read_result_file(work_dir / "result.json");
+  auto result = contract::read_worker_result(work_dir / "result.json");
   Verdict v = judge_attempt(c, result);
   store_.end_attempt(attempt_id, v.attempt_state, v.reason, v.message, c.exit_code, c.signal);
   if (v.ingest) {
-    const auto& r = std::get<ResultFile>(result);
+    const auto& r = std::get<contract::WorkerResult>(result);
     store_.ingest_result(job_id, attempt_id, r.json, r.text);
   }
   if (v.job_done) {
@@ -129,7 +129,8 @@ void Scheduler::recover() {
     rec.timeout_s = study_.execution.timeout_s;
     rec.hang_s = study_.execution.hang_s;
     auto has_result = [&] {
-      return std::holds_alternative<ResultFile>(read_result_file(rec.work_dir / "result.json"));
+      return std::holds_alternative<contract::WorkerResult>(
+          contract::read_worker_result(rec.work_dir / "result.json"));
     };
     bool finished = has_result();
     bool adopted = false;
@@ -346,9 +347,9 @@ LaunchRequest Scheduler::launch_request(const PendingJob& job, std::int64_t atte
 int Scheduler::plan() {
   // Everything below is rolled back: a dry run shows the first wave and leaves no trace.
   Transaction tx(db_);
-  ctx_.study_id = store_.register_study(study_, opt_.allow_new_version);
+  ctx_.study_id = store_.register_study(study_.record(), opt_.allow_new_version);
   for (const auto& s : study_.stages)
-    ctx_.stage_ids[s.name] = store_.ensure_stage(ctx_.study_id, s);
+    ctx_.stage_ids[s.name] = store_.ensure_stage(ctx_.study_id, s.record());
   controllers_ = make_controllers(ctx_);
   reconcile_all();
   int n = 0;

@@ -1,3 +1,4 @@
+#include "contract/result_columns.hpp"
 #include "store/store.hpp"
 #include "util/clock.hpp"
 
@@ -61,6 +62,49 @@ class MeasurementWriter {
   Statement distribution_, scalar_;
 };
 
+// INSERT INTO results with one named parameter per column of contract::kResultColumns, each
+// bound from its result.json field by name: the table, not a position, says where a field goes.
+class ResultInsert {
+ public:
+  explicit ResultInsert(Db& db) : stmt_(db, sql()) {}
+
+  void run(std::int64_t job_id, std::int64_t attempt_id, std::optional<std::int64_t> build,
+           const nlohmann::json& r, const std::string& text) {
+    stmt_.bind(":job_id", job_id)
+        .bind(":attempt_id", attempt_id)
+        .bind(":worker_build_id", build)
+        .bind(":raw", text)
+        .bind(":ingested_at", now_iso());
+    for (const auto& c : contract::kResultColumns) {
+      const std::string p = std::string(":") + c.column;
+      switch (c.type) {
+        case contract::ColumnType::text:
+          stmt_.bind(p, str(r, c.field));
+          break;
+        case contract::ColumnType::real:
+          stmt_.bind(p, num(r, c.field));
+          break;
+        case contract::ColumnType::integer:
+          stmt_.bind(p, integer(r, c.field));
+          break;
+      }
+    }
+    stmt_.run();
+  }
+
+ private:
+  static std::string sql() {
+    std::string cols = "job_id, attempt_id, worker_build_id, raw, ingested_at";
+    std::string vals = ":job_id, :attempt_id, :worker_build_id, :raw, :ingested_at";
+    for (const auto& c : contract::kResultColumns) {
+      cols += std::string(", ") + c.column;
+      vals += std::string(", :") + c.column;
+    }
+    return "INSERT OR REPLACE INTO results(" + cols + ") VALUES (" + vals + ")";
+  }
+  Statement stmt_;
+};
+
 }  // namespace
 
 void Store::ingest_result(std::int64_t job_id, std::int64_t attempt_id, const nlohmann::json& r,
@@ -68,39 +112,7 @@ void Store::ingest_result(std::int64_t job_id, std::int64_t attempt_id, const nl
   std::optional<std::int64_t> build;
   if (auto v = str(r, "engine_version"))
     build = register_build("worker", *v, str(r, "git_commit").value_or("unknown"));
-  Statement(db_,
-            "INSERT OR REPLACE INTO results(job_id, attempt_id, worker_build_id, status, message,"
-            " classification, phi, box, pressure, kinetic_pressure, z, floater_fraction, contacts,"
-            " kinetic_energy, rotational_kinetic_energy, max_overlap, max_overlap_ratio, steps,"
-            " compression_steps, relax_steps, sim_time, dt, wall_time, particle_steps_per_second,"
-            " raw, ingested_at) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)")
-      .bind(1, job_id)
-      .bind(2, attempt_id)
-      .bind(3, build)
-      .bind(4, r["status"].get<std::string>())
-      .bind(5, str(r, "message"))
-      .bind(6, str(r, "classification"))
-      .bind(7, num(r, "phi"))
-      .bind(8, num(r, "box"))
-      .bind(9, num(r, "pressure"))
-      .bind(10, num(r, "kinetic_pressure"))
-      .bind(11, num(r, "z"))
-      .bind(12, num(r, "floater_fraction"))
-      .bind(13, integer(r, "contacts"))
-      .bind(14, num(r, "kinetic_energy"))
-      .bind(15, num(r, "rotational_kinetic_energy"))
-      .bind(16, num(r, "max_overlap"))
-      .bind(17, num(r, "max_overlap_ratio"))
-      .bind(18, integer(r, "steps"))
-      .bind(19, integer(r, "compression_steps"))
-      .bind(20, integer(r, "relax_steps"))
-      .bind(21, num(r, "time"))
-      .bind(22, num(r, "dt"))
-      .bind(23, num(r, "wall_time"))
-      .bind(24, num(r, "particle_steps_per_second"))
-      .bind(25, text)
-      .bind(26, now_iso())
-      .run();
+  ResultInsert(db_).run(job_id, attempt_id, build, r, text);
   if (r.contains("measurements") && r["measurements"].is_object())
     MeasurementWriter(db_).write(job_id, r["measurements"], "");
   event("result.ingested",

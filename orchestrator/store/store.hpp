@@ -9,9 +9,8 @@
 #include <vector>
 
 #include "db/db.hpp"
-#include "exec/executor.hpp"
-#include "study/job_builder.hpp"
-#include "study/study.hpp"
+#include "store/attempt_record.hpp"
+#include "store/study_records.hpp"
 
 namespace jamlab::orch {
 
@@ -80,8 +79,8 @@ class Store {
   std::vector<SessionRow> open_sessions();
   // Returns the study id; throws StudyConflict when the name exists with other content and
   // allow_new_version is false.
-  std::int64_t register_study(const Study& study, bool allow_new_version);
-  std::int64_t ensure_stage(std::int64_t study_id, const Stage& stage);
+  std::int64_t register_study(const StudyRecord& study, bool allow_new_version);
+  std::int64_t ensure_stage(std::int64_t study_id, const StageRecord& stage);
   std::string stage_status(std::int64_t stage_id);
   void set_stage_status(std::int64_t stage_id, const std::string& status);
   std::int64_t ensure_history(std::int64_t stage_id, const HistorySpec& h);

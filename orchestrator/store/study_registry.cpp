@@ -86,7 +86,7 @@ std::vector<SessionRow> Store::open_sessions() {
   return out;
 }
 
-std::int64_t Store::register_study(const Study& study, bool allow_new_version) {
+std::int64_t Store::register_study(const StudyRecord& study, bool allow_new_version) {
   Statement same(db_, "SELECT id FROM studies WHERE name=? AND content_hash=?");
   same.bind(1, study.name).bind(2, study.content_hash);
   if (same.step()) return same.int64(0);
@@ -125,7 +125,7 @@ std::int64_t Store::register_study(const Study& study, bool allow_new_version) {
   return id;
 }
 
-std::int64_t Store::ensure_stage(std::int64_t study_id, const Stage& stage) {
+std::int64_t Store::ensure_stage(std::int64_t study_id, const StageRecord& stage) {
   Statement(db_,
             "INSERT OR IGNORE INTO stages(study_id, idx, name, kind, spec) VALUES (?, ?, ?, ?, ?)")
       .bind(1, study_id)

@@ -4,17 +4,10 @@
 #include <optional>
 #include <string>
 
+#include "store/study_records.hpp"
 #include "study/study.hpp"
 
 namespace jamlab::orch {
-
-struct HistorySpec {
-  nlohmann::json spec;  // full job without protocol.phi, scene.seed filled in
-  std::string hash;     // canonical hash of spec
-  std::string label;    // "friction=0.3 rate=200"
-  nlohmann::json overrides = nlohmann::json::object();  // the non-phi overrides
-  std::optional<double> phi;  // protocol.phi from base or overrides, if any
-};
 
 // The seed comes from the study seed and the hash of the history (the job without phi and
 // seed): every phi of one history starts from the same initial configuration, and a resumed

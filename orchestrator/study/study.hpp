@@ -7,7 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "exec/slurm_settings.hpp"
+#include "store/study_records.hpp"
+#include "study/slurm_settings.hpp"
 
 namespace jamlab::orch {
 
@@ -57,6 +58,8 @@ struct Stage {
   BisectionStage bisection;
   ScalingStage scaling;
   nlohmann::json spec;  // the stage's JSON as written
+
+  StageRecord record() const { return {index, name, kind, spec}; }
 };
 
 struct Execution {
@@ -75,6 +78,8 @@ struct Study {
   std::vector<Stage> stages;
   nlohmann::json spec;       // the whole study as written
   std::string content_hash;  // canonical hash of spec
+
+  StudyRecord record() const { return {name, content_hash, spec, seed}; }
 
   const Stage* stage(const std::string& name) const {
     for (const auto& s : stages)

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <set>
 
-#include "exec/slurm_commands.hpp"
+#include "study/slurm_settings.hpp"
 #include "util/canonical_json.hpp"
 #include "util/json_path.hpp"
 

@@ -90,7 +90,7 @@ TEST(CompressionRate, AWholeRunCompressesInTheStepsItsUnitImplies) {
                         Case{"1/s", eps, std::log(l0 / lt) / (eps * dt)}}) {
     const JobSpec job = parse_job(grains(c.unit, c.rate));
     const RunOutcome out = run_job(job, dir / c.unit.substr(0, 1));
-    ASSERT_NE(out.status, "unstable") << c.unit << ": " << out.message;
+    ASSERT_NE(out.status, contract::ResultStatus::unstable) << c.unit << ": " << out.message;
     EXPECT_NEAR(static_cast<double>(out.compression_steps), std::ceil(c.expected_steps), 1.0)
         << c.unit;
     EXPECT_NEAR(out.phi, 0.45, 1e-12) << c.unit;
@@ -127,7 +127,7 @@ TEST(CompressionRate, AScheduleThatLandsOnTheTargetTakesExactlyItsSteps) {
   for (long long k : {997LL, 1000LL, 1001LL, 1024LL, 1331LL}) {
     const double speed = (l0 - lt) / (dt * static_cast<double>(k));
     const RunOutcome out = run_job(parse_job(grains("m/s", speed)), dir / std::to_string(k));
-    ASSERT_NE(out.status, "unstable") << out.message;
+    ASSERT_NE(out.status, contract::ResultStatus::unstable) << out.message;
     EXPECT_EQ(out.compression_steps, k) << "speed " << speed;
   }
 }

@@ -52,7 +52,7 @@ TEST(Checkpoint, BranchingFromACompressionCheckpointIsBitIdentical) {
     nlohmann::json straight = base;
     straight["protocol"]["checkpoint_phi"] = {0.45, 0.55};
     const RunOutcome a = run_job(parse_job(straight), dir / "a");
-    ASSERT_NE(a.status, "unstable") << a.message;
+    ASSERT_NE(a.status, contract::ResultStatus::unstable) << a.message;
     ASSERT_EQ(a.checkpoints.size(), 2u);
     write_outputs(a, dir / "a");
     nlohmann::json branch = base;
@@ -125,7 +125,7 @@ TEST(Stability, TenfoldTimeStepEndsUnstableWithACause) {
     test::TempDir dir;
     j["protocol"]["dt_fraction"] = 1.0;
     const RunOutcome out = run_job(parse_job(j), dir.str());
-    EXPECT_EQ(out.status, "unstable") << j.dump();
+    EXPECT_EQ(out.status, contract::ResultStatus::unstable) << j.dump();
     EXPECT_NE(out.message.find("reduce protocol.dt_fraction"), std::string::npos) << out.message;
     EXPECT_GE(out.unstable_step, 0);
     EXPECT_TRUE(out.packing.position.empty());  // nothing to report as a result
@@ -136,7 +136,7 @@ TEST(Stability, DefaultTimeStepIsStableWithMargin) {
   for (const nlohmann::json& j : {droplet_job(300, 0.68), grain_job(300, 0.64, 0.3)}) {
     test::TempDir dir;
     const RunOutcome out = run_job(parse_job(j), dir.str());
-    EXPECT_NE(out.status, "unstable") << out.message;
+    EXPECT_NE(out.status, contract::ResultStatus::unstable) << out.message;
     EXPECT_LT(out.omega_dt_end, 1.0);
   }
 }
@@ -146,19 +146,19 @@ TEST(Stability, CompressionFarTooFastEndsUnstable) {
   nlohmann::json j = grain_job(300, 0.64, 0.3);
   j["protocol"]["rate"] = 2e4;  // the box edge moves about a radius a step
   const RunOutcome out = run_job(parse_job(j), dir.str());
-  EXPECT_EQ(out.status, "unstable");
+  EXPECT_EQ(out.status, contract::ResultStatus::unstable);
   EXPECT_FALSE(out.message.empty());
 }
 
 TEST(Relaxation, ClassifiesJammedAboveAndUnjammedBelowRandomClosePacking) {
   test::TempDir dir;
   const RunOutcome hi = run_job(parse_job(droplet_job(300, 0.68)), dir / "hi");
-  EXPECT_EQ(hi.status, "converged");
-  EXPECT_EQ(hi.classification, "jammed");
+  EXPECT_EQ(hi.status, contract::ResultStatus::converged);
+  EXPECT_EQ(hi.classification, contract::Classification::jammed);
   EXPECT_GT(hi.pressure, 1.0);
   const RunOutcome lo = run_job(parse_job(droplet_job(300, 0.55)), dir / "lo");
-  EXPECT_EQ(lo.status, "converged");
-  EXPECT_EQ(lo.classification, "unjammed");
+  EXPECT_EQ(lo.status, contract::ResultStatus::converged);
+  EXPECT_EQ(lo.classification, contract::Classification::unjammed);
   EXPECT_LT(lo.pressure, parse_job(droplet_job(300, 0.55)).protocol.relax.pressure_floor);
   EXPECT_LT(lo.relax_steps, hi.relax_steps);  // stopped as soon as the answer was certain
 }
@@ -176,16 +176,16 @@ TEST(Relaxation, StopOnCreepEndsAHypostaticPackingEarlyWithTheSameAnswer) {
   };
   const RunOutcome plain = run_job(job(0.625, false), dir / "plain");
   const RunOutcome creep = run_job(job(0.625, true), dir / "creep");
-  EXPECT_EQ(plain.classification, "unjammed");
-  EXPECT_EQ(creep.classification, "unjammed");
-  EXPECT_EQ(creep.status, "converged");
+  EXPECT_EQ(plain.classification, contract::Classification::unjammed);
+  EXPECT_EQ(creep.classification, contract::Classification::unjammed);
+  EXPECT_EQ(creep.status, contract::ResultStatus::converged);
   EXPECT_EQ(creep.message.rfind("creep", 0), 0u) << creep.message;
   EXPECT_FALSE(creep.rigidity.rigid());
   EXPECT_LT(creep.relax_steps * 4, plain.relax_steps);
   EXPECT_GE(creep.relax_steps, 10000);  // the settling window, then a whole window
   const RunOutcome jammed = run_job(job(0.635, true), dir / "jammed");
   const RunOutcome reference = run_job(job(0.635, false), dir / "reference");
-  EXPECT_EQ(jammed.classification, "jammed");
+  EXPECT_EQ(jammed.classification, contract::Classification::jammed);
   EXPECT_EQ(jammed.relax_steps, reference.relax_steps);
   EXPECT_EQ(jammed.pressure, reference.pressure);
 }
@@ -206,7 +206,7 @@ TEST(Relaxation, MaxStepsIsTheNumberOfRelaxationStepsAndCountsAddUp) {
     nlohmann::json j = grain_job(300, 0.62, 0.3);
     j["protocol"]["relax"] = {{"window", 100000}, {"max_steps", max_steps}};
     const RunOutcome out = run_job(parse_job(j), dir / std::to_string(max_steps));
-    ASSERT_EQ(out.status, "not_converged") << out.message;
+    ASSERT_EQ(out.status, contract::ResultStatus::not_converged) << out.message;
     EXPECT_EQ(out.relax_steps, max_steps);
     EXPECT_EQ(out.compression_steps + out.relax_steps, out.steps);
     // A window longer than the run never fills: the message says so instead of "spread inf".
@@ -262,7 +262,7 @@ TEST(ExtxyzStart, TwoBodyImpactFromAUserFile) {
         {"dt_fraction", 0.02},
         {"start", {{"kind", "extxyz"}, {"path", dir / "pair.extxyz"}}}}}};
   const RunOutcome out = run_job(parse_job(j), dir / "out");
-  ASSERT_EQ(out.status, "converged") << out.message;
+  ASSERT_EQ(out.status, contract::ResultStatus::converged) << out.message;
   ASSERT_EQ(out.packing.velocity.size(), 2u);
   EXPECT_NEAR(out.packing.velocity[0][0] / -v, 1.0, 1e-4);  // bounced back
   EXPECT_NEAR(out.packing.velocity[1][0] / v, 1.0, 1e-4);
@@ -285,16 +285,16 @@ TEST(Fire, AgreesWithDampedMdAndClassifiesBothSides) {
   fire["protocol"]["relax"]["method"] = "fire";
   const RunOutcome a = run_job(parse_job(md), dir / "md");
   const RunOutcome b = run_job(parse_job(fire), dir / "fire");
-  ASSERT_EQ(a.classification, "jammed");
-  ASSERT_EQ(b.classification, "jammed");
-  EXPECT_EQ(b.status, "converged") << b.message;
+  ASSERT_EQ(a.classification, contract::Classification::jammed);
+  ASSERT_EQ(b.classification, contract::Classification::jammed);
+  EXPECT_EQ(b.status, contract::ResultStatus::converged) << b.message;
   EXPECT_NEAR(b.pressure / a.pressure, 1.0, 0.03);
   EXPECT_LT(b.relax_steps, a.relax_steps);
   nlohmann::json below = fire;
   below["protocol"]["phi"] = 0.58;
   const RunOutcome c = run_job(parse_job(below), dir / "below");
-  EXPECT_EQ(c.classification, "unjammed");
-  EXPECT_EQ(c.status, "converged");
+  EXPECT_EQ(c.classification, contract::Classification::unjammed);
+  EXPECT_EQ(c.status, contract::ResultStatus::converged);
 }
 
 }  // namespace
@@ -310,7 +310,7 @@ TEST(Trajectory, DumpEveryWritesAFramePerIntervalAndTheLastState) {
   nlohmann::json j = droplet_job(60, 0.5);
   j["output"] = {{"dump_every", 250}};
   const RunOutcome out = run_job(parse_job(j), dir / "t");
-  ASSERT_NE(out.status, "unstable") << out.message;
+  ASSERT_NE(out.status, contract::ResultStatus::unstable) << out.message;
   std::ifstream in(dir / "t/trajectory.extxyz");
   std::string line;
   std::vector<long long> steps;

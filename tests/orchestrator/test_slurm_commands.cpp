@@ -6,6 +6,7 @@
 #include "exec/batch_script.hpp"
 #include "exec/slurm_commands.hpp"
 #include "exec/slurm_state.hpp"
+#include "study/slurm_settings.hpp"
 
 namespace jamlab::orch {
 namespace {
@@ -131,8 +132,9 @@ Completion slurm_end(const std::string& state, std::optional<int> code, std::opt
   return c;
 }
 
-ResultFile converged() {
-  return std::get<ResultFile>(parse_result_text(R"({"status": "converged", "phi": 0.64})"));
+contract::WorkerResult converged() {
+  return std::get<contract::WorkerResult>(
+      contract::parse_worker_result(R"({"status": "converged", "phi": 0.64})"));
 }
 
 TEST(SlurmVerdict, EveryTerminalState) {
@@ -163,7 +165,7 @@ TEST(SlurmVerdict, EveryTerminalState) {
   EXPECT_EQ(judge_attempt(slurm_end("unknown", std::nullopt, std::nullopt), none).reason,
             "unknown");
   // Killed after it had checkpointed: the result file says yielded.
-  auto y = parse_result_text(R"({"status": "yielded"})");
+  auto y = contract::parse_worker_result(R"({"status": "yielded"})");
   EXPECT_EQ(judge_attempt(slurm_end("TIMEOUT", std::nullopt, 15), y).attempt_state, "yielded");
 }
 

@@ -5,12 +5,13 @@
 namespace jamlab::orch {
 namespace {
 
-std::variant<ResultFile, ResultProblem> result(const std::string& status) {
+std::variant<contract::WorkerResult, contract::ResultProblem> result(const std::string& status) {
   nlohmann::json j = {
       {"status", status}, {"phi", 0.64}, {"pressure", 1.0}, {"z", 6.0}, {"message", "why"}};
-  return parse_result_text(j.dump());
+  return contract::parse_worker_result(j.dump());
 }
-const std::variant<ResultFile, ResultProblem> kMissing = ResultProblem{"missing"};
+const std::variant<contract::WorkerResult, contract::ResultProblem> kMissing =
+    ResultProblem{"missing"};
 
 Completion exited(int code) {
   Completion c;
@@ -19,18 +20,22 @@ Completion exited(int code) {
 }
 
 TEST(ResultFile, CorruptFilesAreRejected) {
-  EXPECT_TRUE(std::holds_alternative<ResultProblem>(parse_result_text("{\"status\": \"conv")));
-  EXPECT_TRUE(std::holds_alternative<ResultProblem>(parse_result_text("[]")));
-  EXPECT_TRUE(std::holds_alternative<ResultProblem>(parse_result_text("{\"phi\": 0.6}")));
-  EXPECT_TRUE(std::holds_alternative<ResultProblem>(parse_result_text("{\"status\": \"great\"}")));
+  EXPECT_TRUE(
+      std::holds_alternative<ResultProblem>(contract::parse_worker_result("{\"status\": \"conv")));
+  EXPECT_TRUE(std::holds_alternative<ResultProblem>(contract::parse_worker_result("[]")));
+  EXPECT_TRUE(
+      std::holds_alternative<ResultProblem>(contract::parse_worker_result("{\"phi\": 0.6}")));
   EXPECT_TRUE(std::holds_alternative<ResultProblem>(
-      parse_result_text(R"({"status": "converged", "phi": "x", "pressure": 1, "z": 6})")));
+      contract::parse_worker_result("{\"status\": \"great\"}")));
+  EXPECT_TRUE(std::holds_alternative<ResultProblem>(contract::parse_worker_result(
+      R"({"status": "converged", "phi": "x", "pressure": 1, "z": 6})")));
   EXPECT_TRUE(std::holds_alternative<ResultProblem>(
-      parse_result_text(R"({"status": "converged", "pressure": 1, "z": 6})")));
-  EXPECT_TRUE(std::holds_alternative<ResultFile>(
-      parse_result_text(R"({"status": "converged", "phi": 0.6, "pressure": 0, "z": null})")));
-  EXPECT_TRUE(std::holds_alternative<ResultFile>(result("converged")));
-  EXPECT_TRUE(std::holds_alternative<ResultFile>(parse_result_text(R"({"status": "error"})")));
+      contract::parse_worker_result(R"({"status": "converged", "pressure": 1, "z": 6})")));
+  EXPECT_TRUE(std::holds_alternative<contract::WorkerResult>(contract::parse_worker_result(
+      R"({"status": "converged", "phi": 0.6, "pressure": 0, "z": null})")));
+  EXPECT_TRUE(std::holds_alternative<contract::WorkerResult>(result("converged")));
+  EXPECT_TRUE(std::holds_alternative<contract::WorkerResult>(
+      contract::parse_worker_result(R"({"status": "error"})")));
 }
 
 TEST(Verdict, ConvergedIsDone) {
@@ -77,7 +82,7 @@ TEST(Verdict, InternalErrorAndCrashesAreRetried) {
 }
 
 TEST(Verdict, ExitZeroWithoutResultIsCorrupt) {
-  auto v = judge_attempt(exited(0), parse_result_text("{\"status\": \"conv"));
+  auto v = judge_attempt(exited(0), contract::parse_worker_result("{\"status\": \"conv"));
   EXPECT_EQ(v.reason, "corrupt_result");
   EXPECT_FALSE(v.ingest);
   EXPECT_FALSE(v.permanent);

@@ -19,4 +19,8 @@ struct SlurmSettings {
   int signal_lead_s = 120;
 };
 
+// Slurm time formats (sbatch --time): "M", "M:S", "H:M:S", "D-H", "D-H:M", "D-H:M:S" ->
+// seconds; throws std::invalid_argument naming the text.
+double parse_slurm_time_s(const std::string& text);
+
 }  // namespace jamlab::orch
