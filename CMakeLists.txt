@@ -44,6 +44,7 @@ endif()
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/jamlab/version.hpp @ONLY)
 
 include(cmake/JamlabTesting.cmake)
+include(cmake/JamlabLayers.cmake)
 
 add_subdirectory(contract)
 add_subdirectory(engine)

@@ -13,3 +13,8 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/check/layers --source ${CMAKE_SOURCE_DIR})
   set_tests_properties(layers_include_graph PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+# The same graph, enforced by the build: each layer compiles against its own view.
+add_test(NAME layers_views_refuse_upward_includes
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/layers/check_views.sh ${CMAKE_CXX_COMPILER}
+          ${CMAKE_BINARY_DIR}/layers)
+set_tests_properties(layers_views_refuse_upward_includes PROPERTIES LABELS unit TIMEOUT 120)

@@ -17,7 +17,7 @@ add_library(jamlab_core STATIC
   thermo_log.cpp
   thread_buffers.cpp
   trajectory_dump.cpp)
-target_include_directories(jamlab_core PUBLIC ${PROJECT_SOURCE_DIR}/engine
-  ${CMAKE_BINARY_DIR}/generated)
+jamlab_layer(jamlab_core ROOT ${PROJECT_SOURCE_DIR}/engine FOLDERS measure core)
+target_include_directories(jamlab_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(jamlab_core PUBLIC jamlab_contract jamlab_measure nlohmann_json::nlohmann_json
   spdlog::spdlog OpenMP::OpenMP_CXX)

@@ -18,6 +18,6 @@ add_library(jamlab_measure STATIC
   rigidity.cpp
   stress.cpp
 )
-target_include_directories(jamlab_measure PUBLIC ${PROJECT_SOURCE_DIR}/engine)
+jamlab_layer(jamlab_measure ROOT ${PROJECT_SOURCE_DIR}/engine FOLDERS measure)
 target_link_libraries(jamlab_measure PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   jamlab_contract)

@@ -1,5 +1,5 @@
 add_library(jamlab_worker_lib STATIC result_file.cpp spare.cpp)
-target_include_directories(jamlab_worker_lib PUBLIC ${PROJECT_SOURCE_DIR}/engine)
+jamlab_layer(jamlab_worker_lib ROOT ${PROJECT_SOURCE_DIR}/engine FOLDERS measure core worker)
 target_link_libraries(jamlab_worker_lib PUBLIC jamlab_core)
 
 add_executable(jamlab-worker main.cpp)
