@@ -82,11 +82,100 @@ std::string ensemble_label(const std::string& history_label) {
   return s.empty() ? "all" : s;
 }
 
+namespace {
+
+// One seed's outcomes: its probes, and its scaling packings judged by the stage's criterion.
+void add_members(EnsembleRow& e, const std::vector<HistoryEstimate>& members,
+                 const std::vector<std::vector<PackingOutcome>>& probes, AnalysisStore& as,
+                 const Stage& stage, std::vector<double>& phis,
+                 std::vector<LabelledProbe>& labelled) {
+  e.seeds = nlohmann::json::array();
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    const auto& h = members[i];
+    e.members.push_back(h.id);
+    e.contradictions += h.contradictions;
+    nlohmann::json seed = h.spec.contains("scene") ? h.spec["scene"].value("seed", nlohmann::json())
+                                                   : nlohmann::json();
+    e.seeds.push_back({{"seed", seed},
+                       {"history_id", h.id},
+                       {"phi_c", h.phi_c ? nlohmann::json(*h.phi_c) : nlohmann::json()}});
+    if (h.phi_c) phis.push_back(*h.phi_c);
+    for (const auto& p : probes[i]) labelled.push_back({p.phi, p.jammed, static_cast<int>(h.id)});
+    for (const auto& r : as.scaling_results(h.id))
+      labelled.push_back({r.phi, stage.bisection.jammed.is_jammed(r.classification, r.pressure),
+                          static_cast<int>(h.id)});
+  }
+}
+
+// Pooled scaling: each seed's packings about its own phi_c, fitted with phi_c fixed at the
+// ensemble mean, resampled over seeds and then packings.
+void pooled_fit(EnsembleRow& e, const std::vector<HistoryEstimate>& members,
+                const std::vector<std::vector<FitRow>>& fits) {
+  std::vector<std::vector<ScalingPoint>> groups;
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    if (!members[i].phi_c || !e.phi_c_mean) continue;
+    for (const auto& r : fits[i]) {
+      if (r.mode != "fixed" || r.points.empty()) continue;
+      std::vector<ScalingPoint> g;
+      for (auto p : r.points) {
+        p.phi = p.phi - *members[i].phi_c + *e.phi_c_mean;
+        g.push_back(p);
+      }
+      groups.push_back(std::move(g));
+    }
+  }
+  if (groups.empty()) return;
+  std::vector<ScalingPoint> all;
+  for (const auto& g : groups) all.insert(all.end(), g.begin(), g.end());
+  const double pc = *e.phi_c_mean;
+  ScalingFitter fitter = [pc](const std::vector<ScalingPoint>& p) {
+    return fit_scaling(p, pc, pc);
+  };
+  ScalingFit f = fitter(all);
+  e.fit = f;
+  e.fit_status = f.ok ? "ok" : "failed";
+  e.fit_message = f.message;
+  if (f.ok)
+    e.boot = bootstrap_fit(groups, fitter, kBootstrapReplicates,
+                           static_cast<std::uint64_t>(members.front().id));
+}
+
+// The ensemble's row, recomputed only when the work it comes from changed.
+void update_ensemble(AnalysisStore& as, const Stage& stage, std::int64_t stage_id,
+                     const std::string& key, const std::vector<HistoryEstimate>& members,
+                     const std::map<std::int64_t, std::vector<FitRow>>& fits_of) {
+  std::vector<std::vector<PackingOutcome>> probes;
+  std::vector<std::vector<FitRow>> fits;
+  EnsembleRow e;
+  e.stage_id = stage_id;
+  e.key = key;
+  e.fingerprint = fingerprint(members, as, fits_of, probes, fits);
+  if (as.ensemble_fingerprint(stage_id, key) == e.fingerprint) return;
+  e.label = ensemble_label(members.front().label);
+  std::vector<double> phis;
+  std::vector<LabelledProbe> labelled;
+  add_members(e, members, probes, as, stage, phis, labelled);
+  SeedSummary ss = summarize_seeds(phis);
+  e.n_seeds = ss.n;
+  if (ss.n > 0) e.phi_c_mean = ss.mean;
+  if (ss.n > 1) e.phi_c_sd = ss.sd, e.phi_c_se = ss.se, e.phi_c_ci68 = ss.ci68;
+  e.n_probes = static_cast<int>(labelled.size());
+  JammingWindow w = fit_jamming_window(labelled, stage.bisection.tolerance);
+  e.window_message = w.message;
+  if (w.ok) {
+    e.phi_half = w.phi_half, e.phi_half_se = w.phi_half_se, e.phi_half_ci68 = w.phi_half_ci68;
+    e.window_width = w.width, e.window_unresolved = w.unresolved;
+  }
+  pooled_fit(e, members, fits);
+  as.upsert_ensemble(e);
+}
+
+}  // namespace
+
 void EnsembleAnalysis::reconcile(Store& store) {
   AnalysisStore as(store.db());
   for (std::int64_t stage_id : as.bisection_stages(ctx_.study_id)) {
-    const std::string name = as.stage_name(stage_id);
-    const Stage* stage = ctx_.study->stage(name);
+    const Stage* stage = ctx_.study->stage(as.stage_name(stage_id));
     if (!stage) continue;
     std::map<std::string, std::vector<HistoryEstimate>> groups;
     // Each history's fits are read once a pass, for the verdict and for the fingerprint.
@@ -98,79 +187,8 @@ void EnsembleAnalysis::reconcile(Store& store) {
       assess_history(as, h, fits_of[h.id]);
       groups[ensemble_key(h.spec)].push_back(std::move(h));
     }
-    for (const auto& [key, members] : groups) {
-      std::vector<std::vector<PackingOutcome>> probes;
-      std::vector<std::vector<FitRow>> fits;
-      EnsembleRow e;
-      e.stage_id = stage_id;
-      e.key = key;
-      e.fingerprint = fingerprint(members, as, fits_of, probes, fits);
-      if (as.ensemble_fingerprint(stage_id, key) == e.fingerprint) continue;
-      e.label = ensemble_label(members.front().label);
-      e.seeds = nlohmann::json::array();
-      std::vector<double> phis;
-      std::vector<LabelledProbe> labelled;
-      for (std::size_t i = 0; i < members.size(); ++i) {
-        const auto& h = members[i];
-        e.members.push_back(h.id);
-        e.contradictions += h.contradictions;
-        nlohmann::json seed = h.spec.contains("scene")
-                                  ? h.spec["scene"].value("seed", nlohmann::json())
-                                  : nlohmann::json();
-        e.seeds.push_back({{"seed", seed},
-                           {"history_id", h.id},
-                           {"phi_c", h.phi_c ? nlohmann::json(*h.phi_c) : nlohmann::json()}});
-        if (h.phi_c) phis.push_back(*h.phi_c);
-        for (const auto& p : probes[i])
-          labelled.push_back({p.phi, p.jammed, static_cast<int>(h.id)});
-        for (const auto& r : as.scaling_results(h.id))
-          labelled.push_back({r.phi,
-                              stage->bisection.jammed.is_jammed(r.classification, r.pressure),
-                              static_cast<int>(h.id)});
-      }
-      SeedSummary ss = summarize_seeds(phis);
-      e.n_seeds = ss.n;
-      if (ss.n > 0) e.phi_c_mean = ss.mean;
-      if (ss.n > 1) e.phi_c_sd = ss.sd, e.phi_c_se = ss.se, e.phi_c_ci68 = ss.ci68;
-      e.n_probes = static_cast<int>(labelled.size());
-      JammingWindow w = fit_jamming_window(labelled, stage->bisection.tolerance);
-      e.window_message = w.message;
-      if (w.ok) {
-        e.phi_half = w.phi_half, e.phi_half_se = w.phi_half_se, e.phi_half_ci68 = w.phi_half_ci68;
-        e.window_width = w.width, e.window_unresolved = w.unresolved;
-      }
-      // Pooled scaling: each seed's packings about its own phi_c, fitted with phi_c fixed at
-      // the ensemble mean, resampled over seeds and then packings.
-      std::vector<std::vector<ScalingPoint>> groups_pts;
-      for (std::size_t i = 0; i < members.size(); ++i) {
-        if (!members[i].phi_c || !e.phi_c_mean) continue;
-        for (const auto& r : fits[i]) {
-          if (r.mode != "fixed" || r.points.empty()) continue;
-          std::vector<ScalingPoint> g;
-          for (auto p : r.points) {
-            p.phi = p.phi - *members[i].phi_c + *e.phi_c_mean;
-            g.push_back(p);
-          }
-          groups_pts.push_back(std::move(g));
-        }
-      }
-      if (!groups_pts.empty()) {
-        std::vector<ScalingPoint> all;
-        for (const auto& g : groups_pts) all.insert(all.end(), g.begin(), g.end());
-        const double pc = *e.phi_c_mean;
-        ScalingFitter fitter = [pc](const std::vector<ScalingPoint>& p) {
-          return fit_scaling(p, pc, pc);
-        };
-        ScalingFit f = fitter(all);
-        e.fit = f;
-        e.fit_status = f.ok ? "ok" : "failed";
-        e.fit_message = f.message;
-        if (f.ok)
-          e.boot = bootstrap_fit(groups_pts, fitter, kBootstrapReplicates,
-                                 static_cast<std::uint64_t>(members.front().id));
-      }
-      as.upsert_ensemble(e);
-    }
+    for (const auto& [key, members] : groups)
+      update_ensemble(as, *stage, stage_id, key, members, fits_of);
   }
 }
 
