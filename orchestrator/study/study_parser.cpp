@@ -239,16 +239,7 @@ void parse_slurm(Checker& c, const json& j, SlurmSettings& out) {
   }
 }
 
-}  // namespace
-
-Study parse_study(const json& j) {
-  Checker c;
-  Study s;
-  if (!j.is_object()) throw StudyError({"(root): expected a JSON object"});
-  c.keys(j, "", {"name", "description", "seed", "base", "execution", "stages"});
-  if (auto v = c.string(j, "", "name", true)) s.name = *v;
-  if (auto v = c.integer(j, "", "seed", false, 0)) s.seed = *v;
-
+void parse_base(Checker& c, const json& j, Study& s) {
   if (!j.contains("base")) {
     c.fail("base",
            "missing (the job every stage starts from: {\"scene\": ..., \"protocol\": ...})");
@@ -263,30 +254,160 @@ Study parse_study(const json& j) {
       c.fail("base.protocol.phi", *phi, "expected a number");
     s.base = j["base"];
   }
+}
 
-  if (j.contains("execution") && c.object(j["execution"], "execution")) {
-    const json& e = j["execution"];
-    c.keys(e, "execution", {"threads_per_worker", "max_attempts", "timeout_s", "hang_s", "slurm"});
-    if (auto v = c.integer(e, "execution", "threads_per_worker", false, 1))
-      s.execution.threads_per_worker = static_cast<int>(*v);
-    if (auto v = c.integer(e, "execution", "max_attempts", false, 1))
-      s.execution.max_attempts = static_cast<int>(*v);
-    if (auto v = c.number(e, "execution", "timeout_s", false)) {
-      if (*v <= 0)
-        c.fail("execution.timeout_s", e["timeout_s"], "must be > 0");
-      else
-        s.execution.timeout_s = *v;
-    }
-    if (auto v = c.number(e, "execution", "hang_s", false)) {
-      if (*v < 0)
-        c.fail("execution.hang_s", e["hang_s"], "must be >= 0 (0: no hang detection)");
-      else
-        s.execution.hang_s = *v;
-    }
-    if (e.contains("slurm") && c.object(e["slurm"], "execution.slurm"))
-      parse_slurm(c, e["slurm"], s.execution.slurm);
+void parse_execution(Checker& c, const json& e, Execution& x) {
+  c.keys(e, "execution", {"threads_per_worker", "max_attempts", "timeout_s", "hang_s", "slurm"});
+  if (auto v = c.integer(e, "execution", "threads_per_worker", false, 1))
+    x.threads_per_worker = static_cast<int>(*v);
+  if (auto v = c.integer(e, "execution", "max_attempts", false, 1))
+    x.max_attempts = static_cast<int>(*v);
+  if (auto v = c.number(e, "execution", "timeout_s", false)) {
+    if (*v <= 0)
+      c.fail("execution.timeout_s", e["timeout_s"], "must be > 0");
+    else
+      x.timeout_s = *v;
   }
+  if (auto v = c.number(e, "execution", "hang_s", false)) {
+    if (*v < 0)
+      c.fail("execution.hang_s", e["hang_s"], "must be >= 0 (0: no hang detection)");
+    else
+      x.hang_s = *v;
+  }
+  if (e.contains("slurm") && c.object(e["slurm"], "execution.slurm"))
+    parse_slurm(c, e["slurm"], x.slurm);
+}
 
+void parse_grid(Checker& c, const json& st, const std::string& p, Stage& stage) {
+  bool any = false;
+  c.keys(st, p, {"name", "kind", "axes", "cases", "seeds", "replicas"});
+  stage.combinations = combinations(c, st, p, any);
+  if (!any && !st.contains("axes") && !st.contains("cases"))
+    c.fail(p, "a grid needs axes or cases (an empty grid runs nothing)");
+  if (auto v = c.integer(st, p, "replicas", false, 1)) stage.grid.replicas = static_cast<int>(*v);
+}
+
+void parse_bisection(Checker& c, const json& st, const std::string& p, Stage& stage) {
+  bool any = false;
+  c.keys(st, p,
+         {"name", "kind", "axes", "cases", "seeds", "lo", "hi", "tolerance", "max_probes",
+          "probes_per_round", "verify_bracket", "branching", "stop_when_certain", "jammed"});
+  stage.combinations = combinations(c, st, p, any);
+  for (const auto& combo : stage.combinations)
+    if (combo.contains("protocol.phi")) {
+      c.fail(p, "protocol.phi is what a bisection searches; it cannot be an axis or case");
+      break;
+    }
+  auto& b = stage.bisection;
+  auto lo = c.number(st, p, "lo", true), hi = c.number(st, p, "hi", true);
+  if (lo && hi) {
+    b.lo = *lo, b.hi = *hi;
+    if (*lo >= *hi) c.fail(p + ".lo", st["lo"], fmt::format("must be less than hi ({})", *hi));
+    if (*lo <= 0 || *hi >= 1)
+      c.fail(p, fmt::format("bracket [{}, {}] must lie inside (0, 1)", *lo, *hi));
+  }
+  if (auto t = c.number(st, p, "tolerance", true)) {
+    if (*t <= 0)
+      c.fail(p + ".tolerance", st["tolerance"], "must be > 0");
+    else
+      b.tolerance = *t;
+  }
+  if (auto v = c.integer(st, p, "max_probes", false, 1)) b.max_probes = static_cast<int>(*v);
+  if (auto v = c.integer(st, p, "probes_per_round", false, 1))
+    b.probes_per_round = static_cast<int>(*v);
+  if (st.contains("verify_bracket")) {
+    if (!st["verify_bracket"].is_boolean())
+      c.fail(p + ".verify_bracket", st["verify_bracket"], "expected true or false");
+    else
+      b.verify_bracket = st["verify_bracket"].get<bool>();
+  }
+  if (st.contains("branching")) {
+    if (!st["branching"].is_boolean())
+      c.fail(p + ".branching", st["branching"], "expected true or false");
+    else
+      b.branching = st["branching"].get<bool>();
+  }
+  if (st.contains("stop_when_certain")) {
+    if (!st["stop_when_certain"].is_boolean())
+      c.fail(p + ".stop_when_certain", st["stop_when_certain"], "expected true or false");
+    else
+      b.stop_when_certain = st["stop_when_certain"].get<bool>();
+  }
+  if (b.verify_bracket && b.max_probes < 2)
+    c.fail(p + ".max_probes", st.value("max_probes", json()),
+           "must be at least 2 when verify_bracket probes lo and hi");
+  if (st.contains("jammed") && c.object(st["jammed"], p + ".jammed")) {
+    c.keys(st["jammed"], p + ".jammed", {"pressure_above"});
+    if (auto v = c.number(st["jammed"], p + ".jammed", "pressure_above", false)) {
+      if (*v < 0)
+        c.fail(p + ".jammed.pressure_above", st["jammed"]["pressure_above"], "must be >= 0");
+      b.jammed.pressure_above = *v;
+    }
+  }
+}
+
+void parse_scaling(Checker& c, const json& st, const std::string& p, Stage& stage) {
+  c.keys(st, p, {"name", "kind", "bisection", "dphi", "min_points"});
+  auto& sc = stage.scaling;
+  if (auto v = c.string(st, p, "bisection", true)) sc.bisection = *v;
+  if (auto v = c.integer(st, p, "min_points", false, 3)) sc.min_points = static_cast<int>(*v);
+  if (!st.contains("dphi")) {
+    c.fail(p + ".dphi", "missing ({\"min\", \"max\", \"count\"} or a list of numbers)");
+  } else if (st["dphi"].is_array()) {
+    if (st["dphi"].empty()) c.fail(p + ".dphi", st["dphi"], "empty: no packings to fit");
+    for (std::size_t k = 0; k < st["dphi"].size(); ++k) {
+      const json& v = st["dphi"][k];
+      if (!v.is_number() || v.get<double>() <= 0)
+        c.fail(fmt::format("{}.dphi[{}]", p, k), v, "expected a number > 0");
+      else
+        sc.dphi.push_back(v.get<double>());
+    }
+  } else if (c.object(st["dphi"], p + ".dphi")) {
+    const json& d = st["dphi"];
+    std::string dp = p + ".dphi";
+    c.keys(d, dp, {"min", "max", "count"});
+    auto mn = c.number(d, dp, "min", true), mx = c.number(d, dp, "max", true);
+    auto n = c.integer(d, dp, "count", true, 1);
+    if (mn && *mn <= 0) c.fail(dp + ".min", d["min"], "must be > 0 (log-spaced)");
+    if (mn && mx && *mn >= *mx)
+      c.fail(dp + ".min", d["min"], fmt::format("must be less than max ({})", *mx));
+    if (mn && mx && n && *mn > 0 && *mn < *mx) sc.dphi = log_spaced(*mn, *mx, static_cast<int>(*n));
+  }
+  if (!sc.dphi.empty() && static_cast<int>(sc.dphi.size()) < sc.min_points)
+    c.fail(
+        p + ".dphi", st["dphi"],
+        fmt::format("gives {} points, fewer than min_points ({})", sc.dphi.size(), sc.min_points));
+}
+
+// One stage, or none when its kind is missing or unknown (the problem is recorded).
+std::optional<Stage> parse_stage(Checker& c, const json& st, std::size_t i,
+                                 std::set<std::string>& names) {
+  std::string p = fmt::format("stages[{}]", i);
+  if (!c.object(st, p)) return std::nullopt;
+  Stage stage;
+  stage.index = static_cast<int>(i);
+  stage.spec = st;
+  if (auto v = c.string(st, p, "name", true)) {
+    stage.name = *v;
+    if (!names.insert(*v).second) c.fail(p + ".name", st["name"], "duplicate stage name");
+  }
+  auto kind = c.string(st, p, "kind", true);
+  if (!kind) return std::nullopt;
+  stage.kind = *kind;
+  if (stage.kind == "grid") {
+    parse_grid(c, st, p, stage);
+  } else if (stage.kind == "bisection") {
+    parse_bisection(c, st, p, stage);
+  } else if (stage.kind == "scaling") {
+    parse_scaling(c, st, p, stage);
+  } else {
+    c.fail(p + ".kind", st["kind"], "unknown stage kind (grid, bisection or scaling)");
+    return std::nullopt;
+  }
+  return stage;
+}
+
+void parse_stages(Checker& c, const json& j, Study& s) {
   std::set<std::string> names;
   if (!j.contains("stages")) {
     c.fail("stages", "missing (an array of grid, bisection and scaling stages)");
@@ -295,125 +416,14 @@ Study parse_study(const json& j) {
   } else if (j["stages"].empty()) {
     c.fail("stages", j["stages"], "empty: the study would run nothing");
   } else {
-    for (std::size_t i = 0; i < j["stages"].size(); ++i) {
-      const json& st = j["stages"][i];
-      std::string p = fmt::format("stages[{}]", i);
-      if (!c.object(st, p)) continue;
-      Stage stage;
-      stage.index = static_cast<int>(i);
-      stage.spec = st;
-      if (auto v = c.string(st, p, "name", true)) {
-        stage.name = *v;
-        if (!names.insert(*v).second) c.fail(p + ".name", st["name"], "duplicate stage name");
-      }
-      auto kind = c.string(st, p, "kind", true);
-      if (!kind) continue;
-      stage.kind = *kind;
-      bool any = false;
-      if (stage.kind == "grid") {
-        c.keys(st, p, {"name", "kind", "axes", "cases", "seeds", "replicas"});
-        stage.combinations = combinations(c, st, p, any);
-        if (!any && !st.contains("axes") && !st.contains("cases"))
-          c.fail(p, "a grid needs axes or cases (an empty grid runs nothing)");
-        if (auto v = c.integer(st, p, "replicas", false, 1))
-          stage.grid.replicas = static_cast<int>(*v);
-      } else if (stage.kind == "bisection") {
-        c.keys(st, p,
-               {"name", "kind", "axes", "cases", "seeds", "lo", "hi", "tolerance", "max_probes",
-                "probes_per_round", "verify_bracket", "branching", "stop_when_certain", "jammed"});
-        stage.combinations = combinations(c, st, p, any);
-        for (const auto& combo : stage.combinations)
-          if (combo.contains("protocol.phi")) {
-            c.fail(p, "protocol.phi is what a bisection searches; it cannot be an axis or case");
-            break;
-          }
-        auto& b = stage.bisection;
-        auto lo = c.number(st, p, "lo", true), hi = c.number(st, p, "hi", true);
-        if (lo && hi) {
-          b.lo = *lo, b.hi = *hi;
-          if (*lo >= *hi)
-            c.fail(p + ".lo", st["lo"], fmt::format("must be less than hi ({})", *hi));
-          if (*lo <= 0 || *hi >= 1)
-            c.fail(p, fmt::format("bracket [{}, {}] must lie inside (0, 1)", *lo, *hi));
-        }
-        if (auto t = c.number(st, p, "tolerance", true)) {
-          if (*t <= 0)
-            c.fail(p + ".tolerance", st["tolerance"], "must be > 0");
-          else
-            b.tolerance = *t;
-        }
-        if (auto v = c.integer(st, p, "max_probes", false, 1)) b.max_probes = static_cast<int>(*v);
-        if (auto v = c.integer(st, p, "probes_per_round", false, 1))
-          b.probes_per_round = static_cast<int>(*v);
-        if (st.contains("verify_bracket")) {
-          if (!st["verify_bracket"].is_boolean())
-            c.fail(p + ".verify_bracket", st["verify_bracket"], "expected true or false");
-          else
-            b.verify_bracket = st["verify_bracket"].get<bool>();
-        }
-        if (st.contains("branching")) {
-          if (!st["branching"].is_boolean())
-            c.fail(p + ".branching", st["branching"], "expected true or false");
-          else
-            b.branching = st["branching"].get<bool>();
-        }
-        if (st.contains("stop_when_certain")) {
-          if (!st["stop_when_certain"].is_boolean())
-            c.fail(p + ".stop_when_certain", st["stop_when_certain"], "expected true or false");
-          else
-            b.stop_when_certain = st["stop_when_certain"].get<bool>();
-        }
-        if (b.verify_bracket && b.max_probes < 2)
-          c.fail(p + ".max_probes", st.value("max_probes", json()),
-                 "must be at least 2 when verify_bracket probes lo and hi");
-        if (st.contains("jammed") && c.object(st["jammed"], p + ".jammed")) {
-          c.keys(st["jammed"], p + ".jammed", {"pressure_above"});
-          if (auto v = c.number(st["jammed"], p + ".jammed", "pressure_above", false)) {
-            if (*v < 0)
-              c.fail(p + ".jammed.pressure_above", st["jammed"]["pressure_above"], "must be >= 0");
-            b.jammed.pressure_above = *v;
-          }
-        }
-      } else if (stage.kind == "scaling") {
-        c.keys(st, p, {"name", "kind", "bisection", "dphi", "min_points"});
-        auto& sc = stage.scaling;
-        if (auto v = c.string(st, p, "bisection", true)) sc.bisection = *v;
-        if (auto v = c.integer(st, p, "min_points", false, 3)) sc.min_points = static_cast<int>(*v);
-        if (!st.contains("dphi")) {
-          c.fail(p + ".dphi", "missing ({\"min\", \"max\", \"count\"} or a list of numbers)");
-        } else if (st["dphi"].is_array()) {
-          if (st["dphi"].empty()) c.fail(p + ".dphi", st["dphi"], "empty: no packings to fit");
-          for (std::size_t k = 0; k < st["dphi"].size(); ++k) {
-            const json& v = st["dphi"][k];
-            if (!v.is_number() || v.get<double>() <= 0)
-              c.fail(fmt::format("{}.dphi[{}]", p, k), v, "expected a number > 0");
-            else
-              sc.dphi.push_back(v.get<double>());
-          }
-        } else if (c.object(st["dphi"], p + ".dphi")) {
-          const json& d = st["dphi"];
-          std::string dp = p + ".dphi";
-          c.keys(d, dp, {"min", "max", "count"});
-          auto mn = c.number(d, dp, "min", true), mx = c.number(d, dp, "max", true);
-          auto n = c.integer(d, dp, "count", true, 1);
-          if (mn && *mn <= 0) c.fail(dp + ".min", d["min"], "must be > 0 (log-spaced)");
-          if (mn && mx && *mn >= *mx)
-            c.fail(dp + ".min", d["min"], fmt::format("must be less than max ({})", *mx));
-          if (mn && mx && n && *mn > 0 && *mn < *mx)
-            sc.dphi = log_spaced(*mn, *mx, static_cast<int>(*n));
-        }
-        if (!sc.dphi.empty() && static_cast<int>(sc.dphi.size()) < sc.min_points)
-          c.fail(p + ".dphi", st["dphi"],
-                 fmt::format("gives {} points, fewer than min_points ({})", sc.dphi.size(),
-                             sc.min_points));
-      } else {
-        c.fail(p + ".kind", st["kind"], "unknown stage kind (grid, bisection or scaling)");
-        continue;
-      }
-      s.stages.push_back(std::move(stage));
-    }
+    for (std::size_t i = 0; i < j["stages"].size(); ++i)
+      if (auto stage = parse_stage(c, j["stages"][i], i, names))
+        s.stages.push_back(std::move(*stage));
   }
-  // References between stages, now that all names are known.
+}
+
+// References between stages, once all names are known.
+void check_references(Checker& c, const Study& s) {
   for (std::size_t i = 0; i < s.stages.size(); ++i) {
     const auto& st = s.stages[i];
     if (st.kind != "scaling" || st.scaling.bisection.empty()) continue;
@@ -424,6 +434,22 @@ Study parse_study(const json& j) {
     else if (b->kind != "bisection")
       c.fail(p, json(st.scaling.bisection), "is a " + b->kind + " stage, not a bisection");
   }
+}
+
+}  // namespace
+
+Study parse_study(const json& j) {
+  Checker c;
+  Study s;
+  if (!j.is_object()) throw StudyError({"(root): expected a JSON object"});
+  c.keys(j, "", {"name", "description", "seed", "base", "execution", "stages"});
+  if (auto v = c.string(j, "", "name", true)) s.name = *v;
+  if (auto v = c.integer(j, "", "seed", false, 0)) s.seed = *v;
+  parse_base(c, j, s);
+  if (j.contains("execution") && c.object(j["execution"], "execution"))
+    parse_execution(c, j["execution"], s.execution);
+  parse_stages(c, j, s);
+  check_references(c, s);
   if (!c.problems.empty()) throw StudyError(c.problems);
   s.spec = j;
   // The description is prose: editing it does not make a different study.
