@@ -205,85 +205,48 @@ void BisectionController::start(Store& store, std::int64_t stage_id) {
   store.set_stage_status(stage_id, "active");
 }
 
-bool BisectionController::advance(Store& store, Row& row, std::int64_t stage_id) {
-  struct P {
-    double phi;
-    std::int64_t job;
-    std::optional<std::int64_t> jammed;
-    std::string state;
-    int round;
-    std::string spec;
-  };
-  if (stage_.bisection.branching) {
-    // The next round branches from the trunk: wait for it (it is the hi probe of the first
-    // round with verify_bracket, otherwise a job of its own).
-    std::string st = store.job_state_by_hash(canonical_hash(trunk_spec(row)));
-    if (st == "pending" || st == "running") return false;
-  }
-  std::vector<P> probes;
-  Statement q(store.db(),
-              "SELECT p.phi, p.job_id, p.jammed, j.state, p.round, j.spec FROM bisection_probes p"
-              " JOIN jobs j ON j.id=p.job_id WHERE p.bisection_id=? ORDER BY p.round, p.phi");
-  q.bind(1, row.id);
-  while (q.step())
-    probes.push_back({q.real(0), q.int64(1), q.opt_int64(2), q.text(3),
-                      static_cast<int>(q.int64(4)), q.text(5)});
-  // A branched probe that failed (its checkpoint vanished before it ran, or it crashed) is
-  // replaced by the same phi compressed from scratch: a missing trunk never fails the study.
+bool BisectionController::replace_failed_branches(Store& store, const Row& row,
+                                                  std::int64_t stage_id,
+                                                  const std::vector<ProbeRow>& probes) {
+  ProbeStore ps(store.db());
   bool replaced = false;
-  for (auto& p : probes) {
-    if (p.round != row.state.round || p.state != "failed") continue;
-    if (!is_branched(nlohmann::json::parse(p.spec))) continue;
+  for (const auto& p : probes) {
+    if (p.round != row.state.round || p.job_state != "failed") continue;
+    if (!is_branched(nlohmann::json::parse(p.job_spec))) continue;
     auto job = store.ensure_job(job_at_phi(row.history_spec, p.phi), kPriorityProbe, stage_id,
                                 row.history_id, "probe");
     if (job.id == p.job) continue;
-    Statement(store.db(),
-              "UPDATE bisection_probes SET job_id=? WHERE bisection_id=? AND round=? AND phi=?")
-        .bind(1, job.id)
-        .bind(2, row.id)
-        .bind(3, p.round)
-        .bind(4, p.phi)
-        .run();
+    ps.set_job(row.id, p.round, p.phi, job.id);
     store.event("bisection.branch_fallback", {{"phi", p.phi}, {"failed_job", p.job}},
                 {.study = ctx_.study_id, .job = job.id, .bisection = row.id});
     spdlog::warn("bisection {}: branched probe at phi {} failed; compressing it from scratch",
                  row.label, p.phi);
     replaced = true;
   }
-  if (replaced) return advance(store, row, stage_id);  // the replacements may be done already
+  return replaced;
+}
 
-  std::vector<Probe> round, earlier;
+bool BisectionController::read_round(Store& store, const Row& row, std::vector<ProbeRow>& probes,
+                                     std::vector<Probe>& round, std::vector<Probe>& earlier) {
+  ProbeStore ps(store.db());
   for (auto& p : probes) {
     if (p.round > row.state.round) continue;
-    if (p.round == row.state.round && (p.state == "pending" || p.state == "running")) return false;
-    if (p.round == row.state.round && !p.jammed && p.state == "done") {
+    const bool current = p.round == row.state.round;
+    if (current && (p.job_state == "pending" || p.job_state == "running")) return false;
+    if (current && !p.jammed && p.job_state == "done") {
       auto r = store.result(p.job);
       bool jammed = r && stage_.bisection.jammed.is_jammed(r->classification, r->pressure);
       p.jammed = jammed ? 1 : 0;
-      Statement(store.db(),
-                "UPDATE bisection_probes SET jammed=? WHERE bisection_id=? AND round=? AND phi=?")
-          .bind(1, *p.jammed)
-          .bind(2, row.id)
-          .bind(3, p.round)
-          .bind(4, p.phi)
-          .run();
+      ps.set_jammed(row.id, p.round, p.phi, jammed);
     }
     Probe pr{p.phi, p.jammed ? std::optional<bool>(*p.jammed != 0) : std::nullopt};
-    (p.round == row.state.round ? round : earlier).push_back(pr);
+    (current ? round : earlier).push_back(pr);
   }
-  int applied_round = row.state.round;
-  RoundOutcome out = apply_round(params_, row.state, round, earlier);
-  for (auto i : out.anomalous) {
-    Statement(store.db(),
-              "UPDATE bisection_probes SET anomaly=1 WHERE bisection_id=? AND round=? AND phi=?")
-        .bind(1, row.id)
-        .bind(2, applied_round)
-        .bind(3, round[i].phi)
-        .run();
-  }
-  int new_anomalies = out.state.anomalies - row.state.anomalies;
-  row.state = out.state;
-  save(store, row);
+  return true;
+}
+
+void BisectionController::report_round(Store& store, const Row& row, int applied_round,
+                                       int new_anomalies) {
   nlohmann::json detail = {{"round", applied_round},     {"lo", row.state.lo},
                            {"hi", row.state.hi},         {"width", row.state.hi - row.state.lo},
                            {"probes", row.state.probes}, {"status", row.state.status}};
@@ -305,6 +268,30 @@ bool BisectionController::advance(Store& store, Row& row, std::int64_t stage_id)
                  row.state.phi_c ? fmt::format(", phi_c = {:.6f},", *row.state.phi_c) : "",
                  row.state.lo, row.state.hi,
                  row.state.message.empty() ? "" : " (" + row.state.message + ")");
+}
+
+bool BisectionController::advance(Store& store, Row& row, std::int64_t stage_id) {
+  if (stage_.bisection.branching) {
+    // The next round branches from the trunk: wait for it (it is the hi probe of the first
+    // round with verify_bracket, otherwise a job of its own).
+    std::string st = store.job_state_by_hash(canonical_hash(trunk_spec(row)));
+    if (st == "pending" || st == "running") return false;
+  }
+  std::vector<ProbeRow> probes = ProbeStore(store.db()).probes(row.id);
+  // A branched probe that failed (its checkpoint vanished before it ran, or it crashed) is
+  // replaced by the same phi compressed from scratch: a missing trunk never fails the study.
+  if (replace_failed_branches(store, row, stage_id, probes))
+    return advance(store, row, stage_id);  // the replacements may be done already
+  std::vector<Probe> round, earlier;
+  if (!read_round(store, row, probes, round, earlier)) return false;
+  const int applied_round = row.state.round;
+  RoundOutcome out = apply_round(params_, row.state, round, earlier);
+  for (auto i : out.anomalous)
+    ProbeStore(store.db()).mark_anomaly(row.id, applied_round, round[i].phi);
+  const int new_anomalies = out.state.anomalies - row.state.anomalies;
+  row.state = out.state;
+  save(store, row);
+  report_round(store, row, applied_round, new_anomalies);
   add_round(store, row, stage_id, row.state.round, out.next_round);
   return row.state.status == "running";
 }

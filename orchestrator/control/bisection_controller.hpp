@@ -1,6 +1,7 @@
 #pragma once
 #include "control/stage_controller.hpp"
 #include "logic/bisection.hpp"
+#include "store/probe_store.hpp"
 
 namespace jamlab::orch {
 
@@ -29,6 +30,13 @@ class BisectionController : public StageController {
   // Applies the current round if it is complete; true when a round was applied and the
   // bisection still runs (the next round may already be complete: shared jobs).
   bool advance(Store& store, Row& row, std::int64_t stage_id);
+  // Failed branched probes of the current round get a job from scratch; true if any did.
+  bool replace_failed_branches(Store& store, const Row& row, std::int64_t stage_id,
+                               const std::vector<ProbeRow>& probes);
+  // The current round's answers and the earlier rounds'; false while the round still runs.
+  bool read_round(Store& store, const Row& row, std::vector<ProbeRow>& probes,
+                  std::vector<Probe>& round, std::vector<Probe>& earlier);
+  void report_round(Store& store, const Row& row, int applied_round, int new_anomalies);
   void add_round(Store& store, const Row& row, std::int64_t stage_id, int round,
                  const std::vector<double>& phis);
   void save(Store& store, const Row& row);
