@@ -135,69 +135,82 @@ std::optional<std::string> AnalysisStore::ensemble_fingerprint(std::int64_t stag
   return q.text(0);
 }
 
+namespace {
+
+// The columns of ensembles that upsert_ensemble writes, each bound by its name.
+const std::vector<std::string> kEnsembleColumns = {
+    "stage_id",       "key",          "label",
+    "fingerprint",    "n_seeds",      "seeds",
+    "phi_c_mean",     "phi_c_sd",     "phi_c_se",
+    "phi_c_ci68",     "phi_half",     "phi_half_se",
+    "phi_half_ci68",  "window_width", "window_unresolved",
+    "window_message", "n_probes",     "fit_status",
+    "fit_message",    "z_c",          "z_c_se",
+    "alpha",          "alpha_se",     "beta",
+    "beta_se",        "n_points",     "boot_replicates",
+    "z_c_lo",         "z_c_hi",       "alpha_lo",
+    "alpha_hi",       "beta_lo",      "beta_hi",
+    "contradictions", "updated_at"};
+
+}  // namespace
+
 void AnalysisStore::upsert_ensemble(const EnsembleRow& e) {
   const bool fit_ok = e.fit && e.fit->ok;
   const bool boot_ok = fit_ok && e.boot.replicates > 0;
   auto fv = [&](double v) { return ok_value(fit_ok, v); };
   auto bv = [&](double v) { return ok_value(boot_ok, v); };
-  Statement(db_,
-            "INSERT INTO ensembles(stage_id, key, label, fingerprint, n_seeds, seeds, phi_c_mean,"
-            " phi_c_sd, phi_c_se, phi_c_ci68, phi_half, phi_half_se, phi_half_ci68, window_width,"
-            " window_unresolved, window_message, n_probes, fit_status, fit_message, z_c, z_c_se,"
-            " alpha, alpha_se, beta, beta_se, n_points, boot_replicates, z_c_lo, z_c_hi,"
-            " alpha_lo, alpha_hi, beta_lo, beta_hi, contradictions, updated_at)"
-            " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)"
-            " ON CONFLICT(stage_id, key) DO UPDATE SET label=excluded.label,"
-            " fingerprint=excluded.fingerprint, n_seeds=excluded.n_seeds, seeds=excluded.seeds,"
-            " phi_c_mean=excluded.phi_c_mean, phi_c_sd=excluded.phi_c_sd,"
-            " phi_c_se=excluded.phi_c_se, phi_c_ci68=excluded.phi_c_ci68,"
-            " phi_half=excluded.phi_half, phi_half_se=excluded.phi_half_se,"
-            " phi_half_ci68=excluded.phi_half_ci68, window_width=excluded.window_width,"
-            " window_unresolved=excluded.window_unresolved,"
-            " window_message=excluded.window_message, n_probes=excluded.n_probes,"
-            " fit_status=excluded.fit_status, fit_message=excluded.fit_message,"
-            " z_c=excluded.z_c, z_c_se=excluded.z_c_se, alpha=excluded.alpha,"
-            " alpha_se=excluded.alpha_se, beta=excluded.beta, beta_se=excluded.beta_se,"
-            " n_points=excluded.n_points, boot_replicates=excluded.boot_replicates,"
-            " z_c_lo=excluded.z_c_lo, z_c_hi=excluded.z_c_hi, alpha_lo=excluded.alpha_lo,"
-            " alpha_hi=excluded.alpha_hi, beta_lo=excluded.beta_lo, beta_hi=excluded.beta_hi,"
-            " contradictions=excluded.contradictions, updated_at=excluded.updated_at")
-      .bind(1, e.stage_id)
-      .bind(2, e.key)
-      .bind(3, e.label)
-      .bind(4, e.fingerprint)
-      .bind(5, e.n_seeds)
-      .bind(6, e.seeds.dump())
-      .bind(7, e.phi_c_mean)
-      .bind(8, e.phi_c_sd)
-      .bind(9, e.phi_c_se)
-      .bind(10, e.phi_c_ci68)
-      .bind(11, e.phi_half)
-      .bind(12, e.phi_half_se)
-      .bind(13, e.phi_half_ci68)
-      .bind(14, e.window_width)
-      .bind(15, e.window_unresolved ? 1 : 0)
-      .bind(16, e.window_message.empty() ? std::optional<std::string>() : e.window_message)
-      .bind(17, e.n_probes)
-      .bind(18, e.fit_status.empty() ? std::optional<std::string>() : e.fit_status)
-      .bind(19, e.fit_message.empty() ? std::optional<std::string>() : e.fit_message)
-      .bind(20, fv(e.fit ? e.fit->z_c : NAN))
-      .bind(21, fv(e.fit ? e.fit->z_c_se : NAN))
-      .bind(22, fv(e.fit ? e.fit->alpha : NAN))
-      .bind(23, fv(e.fit ? e.fit->alpha_se : NAN))
-      .bind(24, fv(e.fit ? e.fit->beta : NAN))
-      .bind(25, fv(e.fit ? e.fit->beta_se : NAN))
-      .bind(26, e.fit ? e.fit->n : 0)
-      .bind(27, e.boot.replicates)
-      .bind(28, bv(e.boot.z_c.lo))
-      .bind(29, bv(e.boot.z_c.hi))
-      .bind(30, bv(e.boot.alpha.lo))
-      .bind(31, bv(e.boot.alpha.hi))
-      .bind(32, bv(e.boot.beta.lo))
-      .bind(33, bv(e.boot.beta.hi))
-      .bind(34, e.contradictions)
-      .bind(35, now_iso())
+  auto text = [](const std::string& t) {
+    return t.empty() ? std::optional<std::string>() : std::optional<std::string>(t);
+  };
+  std::string names, params, updates;
+  for (const auto& c : kEnsembleColumns) {
+    names += (names.empty() ? "" : ", ") + c;
+    params += (params.empty() ? ":" : ", :") + c;
+    if (c != "stage_id" && c != "key")
+      updates += (updates.empty() ? "" : ", ") + c + "=excluded." + c;
+  }
+  Statement q(db_, "INSERT INTO ensembles(" + names + ") VALUES (" + params +
+                       ") ON CONFLICT(stage_id, key) DO UPDATE SET " + updates);
+  q.bind(":stage_id", e.stage_id)
+      .bind(":key", e.key)
+      .bind(":label", e.label)
+      .bind(":fingerprint", e.fingerprint)
+      .bind(":n_seeds", e.n_seeds)
+      .bind(":seeds", e.seeds.dump())
+      .bind(":phi_c_mean", e.phi_c_mean)
+      .bind(":phi_c_sd", e.phi_c_sd)
+      .bind(":phi_c_se", e.phi_c_se)
+      .bind(":phi_c_ci68", e.phi_c_ci68)
+      .bind(":phi_half", e.phi_half)
+      .bind(":phi_half_se", e.phi_half_se)
+      .bind(":phi_half_ci68", e.phi_half_ci68)
+      .bind(":window_width", e.window_width)
+      .bind(":window_unresolved", e.window_unresolved ? 1 : 0)
+      .bind(":window_message", text(e.window_message))
+      .bind(":n_probes", e.n_probes)
+      .bind(":fit_status", text(e.fit_status))
+      .bind(":fit_message", text(e.fit_message))
+      .bind(":z_c", fv(e.fit ? e.fit->z_c : NAN))
+      .bind(":z_c_se", fv(e.fit ? e.fit->z_c_se : NAN))
+      .bind(":alpha", fv(e.fit ? e.fit->alpha : NAN))
+      .bind(":alpha_se", fv(e.fit ? e.fit->alpha_se : NAN))
+      .bind(":beta", fv(e.fit ? e.fit->beta : NAN))
+      .bind(":beta_se", fv(e.fit ? e.fit->beta_se : NAN))
+      .bind(":n_points", e.fit ? e.fit->n : 0)
+      .bind(":boot_replicates", e.boot.replicates)
+      .bind(":z_c_lo", bv(e.boot.z_c.lo))
+      .bind(":z_c_hi", bv(e.boot.z_c.hi))
+      .bind(":alpha_lo", bv(e.boot.alpha.lo))
+      .bind(":alpha_hi", bv(e.boot.alpha.hi))
+      .bind(":beta_lo", bv(e.boot.beta.lo))
+      .bind(":beta_hi", bv(e.boot.beta.hi))
+      .bind(":contradictions", e.contradictions)
+      .bind(":updated_at", now_iso())
       .run();
+  replace_members(e);
+}
+
+void AnalysisStore::replace_members(const EnsembleRow& e) {
   Statement id(db_, "SELECT id FROM ensembles WHERE stage_id=? AND key=?");
   id.bind(1, e.stage_id).bind(2, e.key);
   id.step();

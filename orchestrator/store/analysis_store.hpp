@@ -87,6 +87,8 @@ class AnalysisStore {
   void upsert_ensemble(const EnsembleRow& e);
 
  private:
+  // The ensemble_members rows of the ensemble, replaced by its members.
+  void replace_members(const EnsembleRow& e);
   Db& db_;
 };
 
