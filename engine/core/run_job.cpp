@@ -226,163 +226,274 @@ void classify_by_rigidity(RunOutcome& out) {
                  std::to_string(out.pressure) + " Pa is creep, not jamming";
 }
 
-template <class Law>
-RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_dir,
-                    const RunHooks& hooks) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  const SceneSpec& scene = job.scene;
-  const ProtocolSpec& proto = job.protocol;
-  RunOutcome out;
-  out.dt = time_step(scene, proto);
-  out.t_ref = reference_time(scene);
-  System sys = initial_system(job, out.dt);
-  check_start_overlaps(job, sys);
-  Particles& p = sys.particles;
+double mean_radius_of(const Particles& p) {
   double mean_radius = 0;
   for (double r : p.radius) mean_radius += r;
-  mean_radius /= static_cast<double>(p.size());
-  sys.list.set_skin(proto.skin * 2 * mean_radius);
-  const double solid = p.solid_volume();
-  const std::string law_name = Law::kName;
-  const CompressionRate rate(proto.rate_unit, proto.rate, out.t_ref, scene.radius);
-  const double target_edge = proto.kind == "compress_relax" ? std::cbrt(solid / proto.phi) : 0;
-  out.rate = rate.at_edge(target_edge);
+  return mean_radius / static_cast<double>(p.size());
+}
+
+System checked_start(const JobSpec& job, double dt) {
+  System sys = initial_system(job, dt);
+  check_start_overlaps(job, sys);
+  sys.list.set_skin(job.protocol.skin * 2 * mean_radius_of(sys.particles));
+  return sys;
+}
+
+// Everything one run holds while its stages advance it: the system, the integrator and the
+// guard, the files it writes, and the outcome being filled in. Members are built in the order
+// declared, so the start state is checked before any output file is opened.
+template <class Law>
+struct RunState {
+  RunState(const JobSpec& j, const Law& l, const std::string& dir, const RunHooks& h)
+      : job(j),
+        law(l),
+        out_dir(dir),
+        hooks(h),
+        wall_start(std::chrono::steady_clock::now()),
+        dt(time_step(j.scene, j.protocol)),
+        t_ref(reference_time(j.scene)),
+        sys(checked_start(j, dt)),
+        mean_radius(mean_radius_of(sys.particles)),
+        rate(j.protocol.rate_unit, j.protocol.rate, t_ref, j.scene.radius),
+        target_edge(j.protocol.kind == "compress_relax"
+                        ? std::cbrt(sys.particles.solid_volume() / j.protocol.phi)
+                        : 0),
+        vv(l, dt, j.scene.damping, j.scene.rotational_damping, h.threads),
+        guard(j.protocol.max_overlap_ratio, sys.particles.min_radius(), dt, Law::kName),
+        first_step(sys.step),
+        rep(first_forces()),
+        thermo(dir + "/thermo.csv", j.protocol.log_every),
+        dump(dir + "/trajectory.extxyz", j.output.dump_every),
+        heartbeat(dir, sys.step),
+        meta{dt, j.resolved().dump()},
+        friction(j.scene.frictional() ? j.scene.friction : 0.0) {
+    out.dt = dt;
+    out.t_ref = t_ref;
+    out.rate = rate.at_edge(target_edge);
+    dump.write(sys);
+  }
+
+  // One step to the box edge new_edge (0: keep it), with every check and output it owes.
+  void advance(double new_edge) {
+    rep = vv.step(sys, new_edge);
+    guard.check(rep, sys.step);
+    heartbeat.beat(sys.step, [&] { return sys.phi(); });
+    if (sys.step % kTimeStepCheckEvery == 0)
+      guard.check_time_step(stiffest_mode_omega(sys, law), sys.step);
+    log_step();
+  }
+  // After a step someone else took (FIRE's own loop).
+  void observed(const StepReport& r) {
+    rep = r;
+    guard.check(rep, sys.step);
+    heartbeat.beat(sys.step, [&] { return sys.phi(); });
+    log_step();
+  }
+  void save(const std::string& name, double phi) {
+    write_checkpoint(out_dir + "/" + name, sys, meta);
+    out.checkpoints.push_back({phi, sys.step, name});
+  }
+  bool yielded() const { return hooks.yield && hooks.yield->load(); }
+
+  const JobSpec& job;
+  const Law& law;
+  const std::string& out_dir;
+  const RunHooks& hooks;
+  const std::chrono::steady_clock::time_point wall_start;
+  const double dt, t_ref;
+  RunOutcome out;
+  System sys;
+  const double mean_radius;
+  const CompressionRate rate;
+  const double target_edge;
+  VelocityVerlet<Law> vv;
+  StabilityGuard guard;
+  const long long first_step;
+  StepReport rep;
+  ThermoLog thermo;
+  TrajectoryDump dump;
+  Heartbeat heartbeat;
+  const CheckpointMeta meta;
+  const double friction;
+
+ private:
+  StepReport first_forces() {
+    if (sys.forces_valid) {
+      vv.prepare(sys);  // forces come from the checkpoint: recomputing would advance springs
+      return observe_state(sys, law);
+    }
+    StepReport r;
+    r.tally = vv.evaluate(sys);
+    try {
+      guard.check(r, sys.step);
+    } catch (const UnstableError& e) {
+      // Before the first step only the start can be at fault: a random start never overlaps.
+      throw InputError("protocol.start.path", "the start state \"" + job.protocol.start.path +
+                                                  "\" is outside the model: " + e.what());
+    }
+    return r;
+  }
+  void log_step() {
+    if (thermo.due(sys.step)) thermo.write(sys, rep, pressure_of(rep.tally, sys.box.volume()));
+    if (dump.due(sys.step)) dump.write(sys);
+  }
+};
+
+template <class Law>
+void log_start(const RunState<Law>& r) {
+  const SceneSpec& scene = r.job.scene;
+  const ProtocolSpec& proto = r.job.protocol;
   spdlog::info(
       "{}: N = {}, phi = {:.6f}, dt = {:.4g} s = {:.4g} t_ref (t_ref = {:.4g} s); "
       "omega dt = {:.3g} at xi = 0.01 R (Verlet limit 2, margin {:.1f}x); rate {:.4g} {} = "
       "{:.4g} m/s = {:.4g} 1/s = {:.3g} (2R / t_ref) at the target edge",
-      law_name, p.size(), sys.phi(), out.dt, out.dt / out.t_ref, out.t_ref,
-      omega_dt(scene, out.dt, 0.01), 2 / omega_dt(scene, out.dt, 0.01), proto.rate,
-      rate_unit_name(proto.rate_unit), out.rate.edge_speed, out.rate.strain_rate,
-      out.rate.dimensionless);
-  VelocityVerlet<Law> vv(law, out.dt, scene.damping, scene.rotational_damping, hooks.threads);
-  StabilityGuard guard(proto.max_overlap_ratio, p.min_radius(), out.dt, law_name);
-  const long long first_step = sys.step;
-  StepReport rep;
-  if (!sys.forces_valid) {
-    rep.tally = vv.evaluate(sys);
-    try {
-      guard.check(rep, sys.step);
-    } catch (const UnstableError& e) {
-      // Before the first step only the start can be at fault: a random start never overlaps.
-      throw InputError("protocol.start.path", "the start state \"" + proto.start.path +
-                                                  "\" is outside the model: " + e.what());
-    }
-  } else {
-    vv.prepare(sys);  // forces come from the checkpoint: recomputing would advance springs
-    rep = observe_state(sys, law);
-  }
-  ThermoLog thermo(out_dir + "/thermo.csv", proto.log_every);
-  TrajectoryDump dump(out_dir + "/trajectory.extxyz", job.output.dump_every);
-  dump.write(sys);
-  Heartbeat heartbeat(out_dir, sys.step);
-  auto phi_now = [&]() { return sys.phi(); };
-  const CheckpointMeta meta{out.dt, job.resolved().dump()};
-  auto save = [&](const std::string& name, double phi) {
-    write_checkpoint(out_dir + "/" + name, sys, meta);
-    out.checkpoints.push_back({phi, sys.step, name});
-  };
-  auto yielded = [&]() { return hooks.yield && hooks.yield->load(); };
-  auto advance_hook = [&](const StepReport& r) {
-    rep = r;
-    guard.check(rep, sys.step);
-    heartbeat.beat(sys.step, phi_now);
-    if (thermo.due(sys.step)) thermo.write(sys, rep, pressure_of(rep.tally, sys.box.volume()));
-    if (dump.due(sys.step)) dump.write(sys);
-  };
-  auto advance = [&](double new_edge) {
-    rep = vv.step(sys, new_edge);
-    guard.check(rep, sys.step);
-    heartbeat.beat(sys.step, phi_now);
-    if (sys.step % kTimeStepCheckEvery == 0)
-      guard.check_time_step(stiffest_mode_omega(sys, law), sys.step);
-    if (thermo.due(sys.step)) thermo.write(sys, rep, pressure_of(rep.tally, sys.box.volume()));
-    if (dump.due(sys.step)) dump.write(sys);
-  };
-  const double friction = scene.frictional() ? scene.friction : 0.0;
-  auto rigidity = [&]() { return measure::count_rigidity(snapshot(sys, law, friction)); };
-  try {
-    guard.check_time_step(stiffest_mode_omega(sys, law), sys.step);
-    if (proto.kind == "compress_relax") {
-      if (sys.box.edge < target_edge)
-        throw InputError("protocol.phi", "target " + std::to_string(proto.phi) +
-                                             " lies below the starting phi " +
-                                             std::to_string(sys.phi()));
-      std::vector<double> marks = proto.checkpoint_phi;
-      std::sort(marks.begin(), marks.end());
-      std::size_t next_mark = 0;
-      while (next_mark < marks.size() && marks[next_mark] <= sys.phi()) ++next_mark;
-      while (sys.box.edge > target_edge) {
-        if (yielded()) break;
-        const long long k = sys.step + 1;
-        double e = rate.edge_at(sys.anchor_edge, sys.anchor_step, k, out.dt);
-        // Within rounding of the target is the target: otherwise a schedule that lands on it
-        // exactly can leave the box a few ulps large and take one more, clamped, step.
-        if (e <= target_edge * (1 + 1e-12)) e = target_edge;
-        advance(e);
-        ++out.compression_steps;
-        while (next_mark < marks.size() && sys.phi() >= marks[next_mark]) {
-          if (marks[next_mark] < proto.phi) save(checkpoint_name(marks[next_mark]), sys.phi());
-          ++next_mark;
-        }
+      Law::kName, r.sys.particles.size(), r.sys.phi(), r.dt, r.dt / r.t_ref, r.t_ref,
+      omega_dt(scene, r.dt, 0.01), 2 / omega_dt(scene, r.dt, 0.01), proto.rate,
+      rate_unit_name(proto.rate_unit), r.out.rate.edge_speed, r.out.rate.strain_rate,
+      r.out.rate.dimensionless);
+}
+
+// Isotropic compression at the protocol's rate down to the target edge, writing the
+// checkpoints asked for on the way (branch points for bisections).
+template <class Law>
+class CompressionStage {
+ public:
+  explicit CompressionStage(RunState<Law>& r) : r_(r) {}
+  void run() {
+    const ProtocolSpec& proto = r_.job.protocol;
+    System& sys = r_.sys;
+    if (sys.box.edge < r_.target_edge)
+      throw InputError("protocol.phi", "target " + std::to_string(proto.phi) +
+                                           " lies below the starting phi " +
+                                           std::to_string(sys.phi()));
+    std::vector<double> marks = proto.checkpoint_phi;
+    std::sort(marks.begin(), marks.end());
+    std::size_t next_mark = 0;
+    while (next_mark < marks.size() && marks[next_mark] <= sys.phi()) ++next_mark;
+    while (sys.box.edge > r_.target_edge) {
+      if (r_.yielded()) break;
+      const long long k = sys.step + 1;
+      double e = r_.rate.edge_at(sys.anchor_edge, sys.anchor_step, k, r_.dt);
+      // Within rounding of the target is the target: otherwise a schedule that lands on it
+      // exactly can leave the box a few ulps large and take one more, clamped, step.
+      if (e <= r_.target_edge * (1 + 1e-12)) e = r_.target_edge;
+      r_.advance(e);
+      ++r_.out.compression_steps;
+      while (next_mark < marks.size() && sys.phi() >= marks[next_mark]) {
+        if (marks[next_mark] < proto.phi) r_.save(checkpoint_name(marks[next_mark]), sys.phi());
+        ++next_mark;
       }
-      if constexpr (!Law::kTangential) {
-        if (proto.relax.method == RelaxMethod::fire) {
-          relax_with_fire(sys, vv, proto.relax, 2 * mean_radius, advance_hook, out);
-        } else {
-          relax_with_damped_md(sys, p, proto.relax, rep, advance, yielded, rigidity, out);
-        }
-      } else {
-        relax_with_damped_md(sys, p, proto.relax, rep, advance, yielded, rigidity, out);
-      }
-    } else {
-      for (long long s = 0; s < proto.steps && !yielded(); ++s) advance(0);
     }
-    guard.check_time_step(stiffest_mode_omega(sys, law), sys.step);  // the state we report
-  } catch (const UnstableError& e) {
-    thermo.flush();
-    out.status = ResultStatus::unstable;
-    out.message = e.what();
-    out.unstable_step = e.step();
-    out.unstable_cause = e.cause();
-    out.classification.reset();
   }
-  if (out.status != ResultStatus::unstable && yielded()) {
+
+ private:
+  RunState<Law>& r_;
+};
+
+// Relaxation at constant volume until the classification is known: damped MD (the paper's),
+// or FIRE where the scene has an energy to minimise.
+template <class Law>
+class RelaxationStage {
+ public:
+  explicit RelaxationStage(RunState<Law>& r) : r_(r) {}
+  void run() {
+    const RelaxSpec& spec = r_.job.protocol.relax;
+    if constexpr (!Law::kTangential) {
+      if (spec.method == RelaxMethod::fire) {
+        auto hook = [&](const StepReport& rep) { r_.observed(rep); };
+        relax_with_fire(r_.sys, r_.vv, spec, 2 * r_.mean_radius, hook, r_.out);
+        return;
+      }
+    }
+    auto advance = [&](double e) { r_.advance(e); };
+    auto yielded = [&]() { return r_.yielded(); };
+    auto rigidity = [&]() {
+      return measure::count_rigidity(snapshot(r_.sys, r_.law, r_.friction));
+    };
+    relax_with_damped_md(r_.sys, r_.sys.particles, spec, r_.rep, advance, yielded, rigidity,
+                         r_.out);
+  }
+
+ private:
+  RunState<Law>& r_;
+};
+
+template <class Law>
+void record_unstable(RunState<Law>& r, const UnstableError& e) {
+  r.thermo.flush();
+  r.out.status = ResultStatus::unstable;
+  r.out.message = e.what();
+  r.out.unstable_step = e.step();
+  r.out.unstable_cause = e.cause();
+  r.out.classification.reset();
+}
+
+// The final packing and everything measured from it (not for an unstable run).
+template <class Law>
+void record_packing(RunState<Law>& r) {
+  RunOutcome& out = r.out;
+  System& sys = r.sys;
+  const Particles& p = sys.particles;
+  r.heartbeat.mark(sys.step, sys.phi(), "measure");
+  if (r.thermo.last_written() != sys.step)
+    r.thermo.write(sys, r.rep, out.pressure);  // the final state always has a row
+  if (r.job.protocol.checkpoint_end && out.status != ResultStatus::yielded)
+    r.save("checkpoint-end.bin", out.phi);
+  out.packing = snapshot(sys, r.law, r.friction);
+  classify_by_rigidity(out);
+  out.extras.step = sys.step;
+  out.extras.time = sys.time;
+  out.extras.omega.assign(p.size(), measure::Vec{0, 0, 0});
+  out.extras.force.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.rotational()) out.extras.omega[i] = {p.omega[i].x, p.omega[i].y, p.omega[i].z};
+    out.extras.force[i] = {p.force[i].x, p.force[i].y, p.force[i].z};
+  }
+  out.omega_dt_end = stiffest_mode_omega(sys, r.law) * r.dt;
+  out.potential_energy = contact_energy(sys, r.law);
+}
+
+template <class Law>
+void finish(RunState<Law>& r) {
+  RunOutcome& out = r.out;
+  if (out.status != ResultStatus::unstable && r.yielded()) {
     out.status = ResultStatus::yielded;
     out.message = "SIGUSR1: checkpoint written, continue from checkpoint-yield.bin";
-    save("checkpoint-yield.bin", sys.phi());
+    r.save("checkpoint-yield.bin", r.sys.phi());
   }
-  out.steps = sys.step - first_step;
-  out.time = sys.time;
-  out.phi = sys.phi();
-  out.edge = sys.box.edge;
-  out.last = rep;
-  out.list_builds = sys.list.builds();
-  out.pressure = pressure_of(rep.tally, sys.box.volume());
-  if (out.status != ResultStatus::unstable) {
-    heartbeat.mark(sys.step, sys.phi(), "measure");
-    if (thermo.last_written() != sys.step)
-      thermo.write(sys, rep, out.pressure);  // the final state always has a row
-    if (proto.checkpoint_end && out.status != ResultStatus::yielded)
-      save("checkpoint-end.bin", out.phi);
-    out.packing = snapshot(sys, law, friction);
-    classify_by_rigidity(out);
-    out.extras.step = sys.step;
-    out.extras.time = sys.time;
-    out.extras.omega.assign(p.size(), measure::Vec{0, 0, 0});
-    out.extras.force.resize(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.rotational()) out.extras.omega[i] = {p.omega[i].x, p.omega[i].y, p.omega[i].z};
-      out.extras.force[i] = {p.force[i].x, p.force[i].y, p.force[i].z};
-    }
-    out.omega_dt_end = stiffest_mode_omega(sys, law) * out.dt;
-    out.potential_energy = contact_energy(sys, law);
-  }
-  thermo.flush();
-  dump.finish(sys);
+  out.steps = r.sys.step - r.first_step;
+  out.time = r.sys.time;
+  out.phi = r.sys.phi();
+  out.edge = r.sys.box.edge;
+  out.last = r.rep;
+  out.list_builds = r.sys.list.builds();
+  out.pressure = pressure_of(r.rep.tally, r.sys.box.volume());
+  if (out.status != ResultStatus::unstable) record_packing(r);
+  r.thermo.flush();
+  r.dump.finish(r.sys);
   out.wall_time =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return out;
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - r.wall_start).count();
+}
+
+template <class Law>
+RunOutcome run_with(const JobSpec& job, const Law& law, const std::string& out_dir,
+                    const RunHooks& hooks) {
+  RunState<Law> r(job, law, out_dir, hooks);
+  log_start(r);
+  try {
+    r.guard.check_time_step(stiffest_mode_omega(r.sys, law), r.sys.step);
+    if (job.protocol.kind == "compress_relax") {
+      CompressionStage<Law>(r).run();
+      RelaxationStage<Law>(r).run();
+    } else {
+      for (long long s = 0; s < job.protocol.steps && !r.yielded(); ++s) r.advance(0);
+    }
+    r.guard.check_time_step(stiffest_mode_omega(r.sys, law), r.sys.step);  // the state we report
+  } catch (const UnstableError& e) {
+    record_unstable(r, e);
+  }
+  finish(r);
+  return std::move(r.out);
 }
 
 }  // namespace
