@@ -39,34 +39,11 @@ Derivs derivs(double eta, bool y) {
   return d;
 }
 
-}  // namespace
-
-JammingWindow fit_jamming_window(const std::vector<LabelledProbe>& probes, double min_width) {
-  JammingWindow r;
-  r.probes = static_cast<int>(probes.size());
-  std::map<int, int> cluster_index;
-  for (const auto& p : probes) cluster_index.emplace(p.cluster, 0);
-  r.clusters = static_cast<int>(cluster_index.size());
-  int k = 0;
-  for (auto& [c, i] : cluster_index) i = k++;
-  double max_unjammed = -INFINITY, min_jammed = INFINITY, lo = INFINITY, hi = -INFINITY;
-  for (const auto& p : probes) {
-    if (p.jammed)
-      min_jammed = std::min(min_jammed, p.phi);
-    else
-      max_unjammed = std::max(max_unjammed, p.phi);
-    lo = std::min(lo, p.phi), hi = std::max(hi, p.phi);
-  }
-  if (!std::isfinite(max_unjammed) || !std::isfinite(min_jammed)) {
-    r.message = "needs at least one jammed and one unjammed probe";
-    return r;
-  }
-  // w >= min_width / 2 keeps separable data finite: the likelihood would push w to 0.
-  const double b_max = 2.0 / std::max(min_width, 1e-12);
-  const double centre = 0.5 * (lo + hi);
-  // Parameters (a, b) of eta = a + b (phi - centre); centring keeps the Hessian well scaled.
-  Eigen::Vector2d x(0, std::min(b_max, 2.0 / std::max(hi - lo, 1e-9)));
-  bool at_bound = false;
+// Maximum likelihood (a, b) of the probit eta = a + b (phi - centre), Newton with a line search,
+// b held at b_max once it reaches it (at_bound).
+Eigen::Vector2d maximise_probit(const std::vector<LabelledProbe>& probes, double centre,
+                                double b_max, Eigen::Vector2d x, bool& at_bound) {
+  at_bound = false;
   auto loglik = [&](const Eigen::Vector2d& v) {
     double ll = 0;
     for (const auto& p : probes) ll += derivs(v[0] + v[1] * (p.phi - centre), p.jammed).ll;
@@ -101,6 +78,39 @@ JammingWindow fit_jamming_window(const std::vector<LabelledProbe>& probes, doubl
     x = next;
     if (done) break;
   }
+  return x;
+}
+
+}  // namespace
+
+JammingWindow fit_jamming_window(const std::vector<LabelledProbe>& probes, double min_width) {
+  JammingWindow r;
+  r.probes = static_cast<int>(probes.size());
+  std::map<int, int> cluster_index;
+  for (const auto& p : probes) cluster_index.emplace(p.cluster, 0);
+  r.clusters = static_cast<int>(cluster_index.size());
+  int k = 0;
+  for (auto& [c, i] : cluster_index) i = k++;
+  double max_unjammed = -INFINITY, min_jammed = INFINITY, lo = INFINITY, hi = -INFINITY;
+  for (const auto& p : probes) {
+    if (p.jammed)
+      min_jammed = std::min(min_jammed, p.phi);
+    else
+      max_unjammed = std::max(max_unjammed, p.phi);
+    lo = std::min(lo, p.phi), hi = std::max(hi, p.phi);
+  }
+  if (!std::isfinite(max_unjammed) || !std::isfinite(min_jammed)) {
+    r.message = "needs at least one jammed and one unjammed probe";
+    return r;
+  }
+  // w >= min_width / 2 keeps separable data finite: the likelihood would push w to 0.
+  const double b_max = 2.0 / std::max(min_width, 1e-12);
+  const double centre = 0.5 * (lo + hi);
+  // Parameters (a, b) of eta = a + b (phi - centre); centring keeps the Hessian well scaled.
+  bool at_bound = false;
+  const Eigen::Vector2d x =
+      maximise_probit(probes, centre, b_max,
+                      Eigen::Vector2d(0, std::min(b_max, 2.0 / std::max(hi - lo, 1e-9))), at_bound);
   if (!(x[1] > 0)) {
     r.message = "the probes fall as often below phi_c as above it: no rising window";
     return r;
@@ -144,7 +154,6 @@ JammingWindow fit_jamming_window(const std::vector<LabelledProbe>& probes, doubl
   r.width = 2 / x[1];
   r.ok = std::isfinite(r.phi_half) && std::isfinite(r.width);
   // At the bound the window is no wider than the resolution: an upper bound as well.
-  const bool separable = r.unresolved;
   r.unresolved = r.unresolved || at_bound;
   if (r.unresolved)
     r.message =
