@@ -6,6 +6,7 @@
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace jamlab::contract {
 
@@ -29,12 +30,12 @@ std::optional<E> parse_in(const std::array<EnumName<E>, K>& table, std::string_v
   return std::nullopt;
 }
 
-// "a, b, c": for the error that names what was expected.
+// The names in table order, for a reader that offers them as choices.
 template <class E, std::size_t K>
-std::string names_in(const std::array<EnumName<E>, K>& table) {
-  std::string s;
-  for (const auto& n : table) s += (s.empty() ? "" : ", ") + std::string(n.name);
-  return s;
+std::vector<std::string> names_of(const std::array<EnumName<E>, K>& table) {
+  std::vector<std::string> out;
+  for (const auto& n : table) out.emplace_back(n.name);
+  return out;
 }
 
 }  // namespace jamlab::contract

@@ -3,32 +3,28 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 #include "contract/atomic_file.hpp"
+#include "contract/json_fields.hpp"
 #include "contract/result_columns.hpp"
 
 namespace jamlab::contract {
 namespace {
 
-const char* type_name(ColumnType t) {
-  switch (t) {
-    case ColumnType::text:
-      return "a string";
-    case ColumnType::real:
-      return "a number";
-    case ColumnType::integer:
-      return "a number";
-  }
-  return "?";
+// Reads one column's value as its type, so that a truncated or garbled value is refused here
+// instead of landing in the results table as NULL or 0.
+void check_column(JsonFields& f, const ResultColumn& c) {
+  if (c.type == ColumnType::text)
+    f.maybe_text(c.field);
+  else
+    f.maybe_number(c.field, Range{});
 }
 
-bool has_type(const nlohmann::json& v, ColumnType t) {
-  if (v.is_null()) return true;
-  return t == ColumnType::text ? v.is_string() : v.is_number();
-}
-
-std::string dump_of(const nlohmann::json& j, const char* key) {
-  return j.contains(key) ? j[key].dump() : "missing";
+std::string joined(const std::vector<std::string>& problems) {
+  std::string out;
+  for (const auto& p : problems) out += (out.empty() ? "" : "; ") + p;
+  return out;
 }
 
 }  // namespace
@@ -49,29 +45,20 @@ std::variant<WorkerResult, ResultProblem> parse_worker_result(const std::string&
     return ResultProblem{std::string("does not parse: ") + e.what()};
   }
   if (!j.is_object()) return ResultProblem{"not a JSON object"};
+  JsonFields f(j, "", "result");
   WorkerResult r;
-  auto status = j.contains("status") && j["status"].is_string()
-                    ? parse_result_status(j["status"].get<std::string>())
-                    : std::nullopt;
-  if (!status)
-    return ResultProblem{"status: " + dump_of(j, "status") + ": expected one of " +
-                         names_in(kResultStatusNames)};
-  r.status = *status;
-  // A truncated or garbled value would otherwise land in the results table as NULL or 0.
+  const std::string status = f.choice("status", std::nullopt, names_of(kResultStatusNames));
+  r.status = parse_result_status(status).value_or(ResultStatus::error);
+  if (!f.raw("classification").is_null())
+    r.classification = parse_classification(
+        f.choice("classification", std::nullopt, names_of(kClassificationNames)));
   for (const auto& c : kResultColumns)
-    if (j.contains(c.field) && !has_type(j[c.field], c.type))
-      return ResultProblem{std::string(c.field) + ": " + j[c.field].dump() + ": expected " +
-                           type_name(c.type)};
-  if (j.contains("classification") && j["classification"].is_string()) {
-    r.classification = parse_classification(j["classification"].get<std::string>());
-    if (!r.classification)
-      return ResultProblem{"classification: " + j["classification"].dump() + ": expected one of " +
-                           names_in(kClassificationNames) + " or null"};
-  }
-  if (holds_packing(r.status) && (!j.contains("phi") || !j["phi"].is_number()))
-    return ResultProblem{std::string("phi: missing from a ") + name(r.status) + " result"};
-  if (j.contains("measurements") && !j["measurements"].is_object())
-    return ResultProblem{"measurements: expected an object"};
+    if (std::string_view(c.field) != "status" && std::string_view(c.field) != "classification")
+      check_column(f, c);
+  if (f.ok() && holds_packing(r.status) && f.raw("phi").is_null())
+    f.problem("phi", std::string("is required in a ") + name(r.status) + " result");
+  f.object("measurements");
+  if (!f.ok()) return ResultProblem{joined(f.messages())};
   r.json = std::move(j);
   r.text = text;
   return r;

@@ -5,7 +5,6 @@ add_library(jamlab_core STATIC
   heartbeat.cpp
   initial_config.cpp
   job.cpp
-  json_fields.cpp
   neighbour_list.cpp
   particles.cpp
   relaxation_monitor.cpp

@@ -5,8 +5,8 @@
 #include <fstream>
 #include <limits>
 
+#include "contract/json_fields.hpp"
 #include "contract/worker_errors.hpp"
-#include "core/json_fields.hpp"
 #include "core/scene_physics.hpp"
 
 namespace jamlab {
@@ -62,9 +62,8 @@ SceneSpec parse_scene(JsonFields f) {
     if (f.has("friction")) {
       const double mu = f.number_or_infinity("friction", 0.0, 0);
       if (mu != 0)
-        throw InputError(
-            f.path("friction"),
-            "emulsion droplets are frictionless (Sec. II.B); got " + describe(f.raw("friction")));
+        f.problem("friction", "emulsion droplets are frictionless (Sec. II.B); got " +
+                                  describe(f.raw("friction")));
     }
   }
   JsonFields poly = f.object("polydispersity");
@@ -73,21 +72,22 @@ SceneSpec parse_scene(JsonFields f) {
     s.polydispersity_width = poly.number("width", std::nullopt, 0, 1, true, false);
   if (s.polydispersity == "list") {
     s.radii = poly.number_list("radii", 0, kInf, true, true);
-    if (s.radii.empty()) throw InputError(poly.path("radii"), "must list at least one radius");
+    if (s.radii.empty() && poly.ok()) poly.problem("radii", "must list at least one radius");
   }
   poly.finish();
   // Defaults derived from the scene's scales must be usable numbers; a scene whose scales
-  // overflow them (say R = 1e294 m) is refused at the field that made it so.
-  const double damping_default = default_damping(s);
-  const bool scales_ok = std::isfinite(damping_default) &&
-                         std::isfinite(default_pressure_floor(s)) &&
-                         std::isfinite(default_kinetic_floor(s)) && reference_time(s) > 0 &&
-                         std::isfinite(reference_time(s));
+  // overflow them (say R = 1e294 m) is refused at the field that made it so. A scene with a
+  // problem already has no scales worth checking.
+  const double damping_default = f.ok() ? default_damping(s) : 0.0;
+  const bool scales_ok =
+      !f.ok() || (std::isfinite(damping_default) && std::isfinite(default_pressure_floor(s)) &&
+                  std::isfinite(default_kinetic_floor(s)) && reference_time(s) > 0 &&
+                  std::isfinite(reference_time(s)));
   if (!scales_ok)
-    throw InputError(f.path(f.has("radius") ? "radius" : "n"),
-                     "the scene's time and pressure scales are not finite (radius " +
-                         std::to_string(s.radius) + " m, density " + std::to_string(s.density) +
-                         " kg/m^3): values out of physical range");
+    f.problem(f.has("radius") ? "radius" : "n",
+              "the scene's time and pressure scales are not finite (radius " +
+                  std::to_string(s.radius) + " m, density " + std::to_string(s.density) +
+                  " kg/m^3): values out of physical range");
   s.damping = f.number("damping", damping_default, 0, kInf);
   s.rotational_damping = f.number("rotational_damping", 0.0, 0, kInf);
   s.seed =
@@ -101,7 +101,11 @@ StartSpec parse_start(JsonFields f, const std::string& base_dir) {
   st.kind = f.enum_choice("kind", StartKind::random, contract::kStartKindNames);
   if (st.kind != StartKind::random) {
     st.path = f.text("path", std::nullopt);
-    if (st.path.empty()) throw InputError(f.path("path"), "must not be empty");
+    if (st.path.empty()) {
+      if (f.has("path")) f.problem("path", "must not be empty");
+      f.finish();
+      return st;
+    }
     std::filesystem::path p(st.path);
     std::error_code ec;
     // Absolute, so that the resolved job reads the same file from any working directory.
@@ -109,8 +113,8 @@ StartSpec parse_start(JsonFields f, const std::string& base_dir) {
     st.path = p.lexically_normal().string();
     const bool found = !ec && std::filesystem::is_regular_file(st.path, ec) && !ec;
     if (!found)
-      throw InputError(f.path("path"), "no such file " + describe(nlohmann::json(st.path)) +
-                                           (ec ? " (" + ec.message() + ")" : ""));
+      f.problem("path", "no such file " + describe(nlohmann::json(st.path)) +
+                            (ec ? " (" + ec.message() + ")" : ""));
   }
   f.finish();
   return st;
@@ -135,9 +139,9 @@ ProtocolSpec parse_protocol(JsonFields f, const SceneSpec& scene, const std::str
                  {rate_unit_name(RateUnit::kEdgeSpeed), rate_unit_name(RateUnit::kStrainRate),
                   rate_unit_name(RateUnit::kDimensionless)}));
     p.checkpoint_phi = f.number_list("checkpoint_phi", 0, kPhiMax, true, true);
-    if (p.start.kind == StartKind::random && p.phi <= p.phi_start)
-      throw InputError(f.path("phi"), "target " + describe(f.raw("phi")) +
-                                          " must exceed phi_start " + std::to_string(p.phi_start));
+    if (f.ok() && p.start.kind == StartKind::random && p.phi <= p.phi_start)
+      f.problem("phi", "target " + describe(f.raw("phi")) + " must exceed phi_start " +
+                           std::to_string(p.phi_start));
     JsonFields r = f.object("relax");
     p.relax.window = r.integer("window", 20000, 1, 1'000'000'000);
     p.relax.tolerance = r.number("tolerance", 1e-3, 0, 1, true, false);
@@ -146,21 +150,21 @@ ProtocolSpec parse_protocol(JsonFields f, const SceneSpec& scene, const std::str
     p.relax.kinetic_floor = r.number("kinetic_floor", default_kinetic_floor(scene), 0, kInf);
     p.relax.method = r.enum_choice("method", RelaxMethod::damped_md, contract::kRelaxMethodNames);
     if (p.relax.method == RelaxMethod::fire && scene.frictional())
-      throw InputError(r.path("method"),
-                       "\"fire\" minimises an energy, which frictional (path-dependent) contacts "
-                       "do not have; use \"damped_md\" or friction 0");
+      r.problem("method",
+                "\"fire\" minimises an energy, which frictional (path-dependent) contacts "
+                "do not have; use \"damped_md\" or friction 0");
     p.relax.force_tolerance = r.number("force_tolerance", 1e-6, 0, 1, true, false);
     p.relax.stop_on_creep = r.boolean("stop_on_creep", false);
     if (p.relax.stop_on_creep && p.relax.method == RelaxMethod::fire)
-      throw InputError(r.path("stop_on_creep"),
-                       "true watches damped MD's pressure over relax.window; FIRE stops on its "
-                       "own criteria, so use \"damped_md\" or leave stop_on_creep false");
+      r.problem("stop_on_creep",
+                "true watches damped MD's pressure over relax.window; FIRE stops on its "
+                "own criteria, so use \"damped_md\" or leave stop_on_creep false");
     p.relax.stop_when_certain = r.boolean("stop_when_certain", false);
     p.relax.certain_tolerance = r.number("certain_tolerance", 1e-2, 0, 1, true, false);
     if (p.relax.stop_when_certain && p.relax.method == RelaxMethod::fire)
-      throw InputError(r.path("stop_when_certain"),
-                       "true watches damped MD's pressure and contact network over relax.window; "
-                       "use \"damped_md\" or leave stop_when_certain false");
+      r.problem("stop_when_certain",
+                "true watches damped MD's pressure and contact network over relax.window; "
+                "use \"damped_md\" or leave stop_when_certain false");
     r.finish();
   } else {
     p.steps = f.integer("steps", std::nullopt, 0, 1'000'000'000'000);
@@ -185,11 +189,13 @@ const char* force_law_name(ForceLawKind k) {
 
 JobSpec parse_job(const nlohmann::json& job, const std::string& base_dir) {
   check_depth(job, 16, "job");  // a job is at most four levels deep
-  JsonFields top(job, "");
+  JsonFields top(job);
   JobSpec spec;
   spec.source = job;
-  if (!top.has("scene")) throw InputError("scene", "is required");
-  if (!top.has("protocol")) throw InputError("protocol", "is required");
+  top.throw_if_failed();  // not an object: there are no fields to look for
+  if (!top.has("scene")) top.problem("scene", "is required");
+  if (!top.has("protocol")) top.problem("protocol", "is required");
+  top.throw_if_failed();
   spec.scene = parse_scene(top.object("scene"));
   spec.protocol = parse_protocol(top.object("protocol"), spec.scene, base_dir);
   if (top.has("output")) {
@@ -199,10 +205,11 @@ JobSpec parse_job(const nlohmann::json& job, const std::string& base_dir) {
   }
   const nlohmann::json& m = top.raw("measure");
   if (!m.is_null()) {
-    if (!m.is_object()) throw InputError("measure", "must be a JSON object, got " + describe(m));
+    if (!m.is_object()) top.problem("measure", "must be a JSON object, got " + describe(m));
     spec.measure = m;
   }
   top.finish();
+  top.throw_if_failed();
   if (spec.scene.polydispersity == "list" &&
       static_cast<long long>(spec.scene.radii.size()) != spec.scene.n)
     throw InputError("scene.polydispersity.radii",

@@ -1,11 +1,9 @@
 #include "measure/measure_settings.hpp"
 
-#include <cmath>
-#include <functional>
-#include <map>
+#include <limits>
 #include <string>
 
-#include "contract/worker_errors.hpp"
+#include "contract/json_fields.hpp"
 #include "measure/json_nullable.hpp"
 
 namespace jamlab::measure {
@@ -13,146 +11,63 @@ namespace jamlab::measure {
 namespace {
 
 constexpr int kMaxBins = 1000000;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
-using Handler = std::function<void(const std::string& path, const nlohmann::json& value)>;
-
-// Dispatches every key of `object` to its handler; anything else is an error.
-void read_object(const nlohmann::json& object, const std::string& path,
-                 const std::map<std::string, Handler>& handlers) {
-  if (object.is_null()) return;
-  if (!object.is_object())
-    throw InputError(path,
-                     "must be an object, got " +
-                         object.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-  for (const auto& [key, value] : object.items()) {
-    const auto it = handlers.find(key);
-    const std::string child = field_path(path, key);
-    if (it == handlers.end()) {
-      std::string known;
-      for (const auto& [name, handler] : handlers) known += (known.empty() ? "" : ", ") + name;
-      throw InputError(child,
-                       "unknown key (known: " + known + "), value " +
-                           value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-    }
-    it->second(child, value);
+// An optional bound: absent keeps the default, null clears it, a number must be positive.
+void optional_positive(JsonFields& f, const std::string& key, std::optional<double>& target) {
+  if (!f.has(key)) return;
+  if (f.raw(key).is_null()) {
+    target.reset();
+    return;
   }
+  target = f.maybe_number(key, Range::positive());
 }
 
-Handler bins_field(int& target) {
-  return [&target](const std::string& path, const nlohmann::json& v) {
-    if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > kMaxBins) {
-      throw InputError(path, "must be an integer in [1, " + std::to_string(kMaxBins) + "], got " +
-                                 v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-    }
-    target = v.get<int>();
-  };
+void parse_forces(JsonFields f, ForceHistogramSettings& out) {
+  out.linear_bins = static_cast<int>(f.integer("linear_bins", out.linear_bins, 1, kMaxBins));
+  optional_positive(f, "linear_max", out.linear_max);
+  out.log_bins = static_cast<int>(f.integer("log_bins", out.log_bins, 1, kMaxBins));
+  optional_positive(f, "log_min", out.log_min);
+  optional_positive(f, "log_max", out.log_max);
+  if (out.log_min && out.log_max && !(*out.log_max > *out.log_min))
+    f.problem("log_max", "must exceed log_min = " + describe(*out.log_min) + ", got " +
+                             describe(*out.log_max));
+  f.finish();
 }
 
-double positive_number(const std::string& path, const nlohmann::json& v) {
-  if (!v.is_number() || !(v.get<double>() > 0) || !std::isfinite(v.get<double>())) {
-    throw InputError(path, "must be a positive finite number, got " +
-                               v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-  }
-  return v.get<double>();
-}
-
-Handler positive_field(double& target) {
-  return [&target](const std::string& path, const nlohmann::json& v) {
-    target = positive_number(path, v);
-  };
-}
-
-Handler optional_positive_field(std::optional<double>& target) {
-  return [&target](const std::string& path, const nlohmann::json& v) {
-    if (v.is_null()) {
-      target.reset();
-    } else {
-      target = positive_number(path, v);
-    }
-  };
-}
-
-Handler bool_field(bool& target) {
-  return [&target](const std::string& path, const nlohmann::json& v) {
-    if (!v.is_boolean())
-      throw InputError(path, "must be true or false, got " +
-                                 v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-    target = v.get<bool>();
-  };
+void parse_rdf(JsonFields f, MeasureSettings& s) {
+  s.rdf_rmax = f.number("rmax", s.rdf_rmax, Range::positive());
+  s.rdf_dr = f.number("dr", s.rdf_dr, Range::positive());
+  if (s.rdf_rmax / s.rdf_dr > kMaxBins)
+    f.problem("dr", "gives more than " + std::to_string(kMaxBins) +
+                        " bins for rmax = " + describe(s.rdf_rmax) + ", got " + describe(s.rdf_dr));
+  if (s.rdf_dr > s.rdf_rmax)
+    f.problem("dr",
+              "must not exceed rmax = " + describe(s.rdf_rmax) + ", got " + describe(s.rdf_dr));
+  f.finish();
 }
 
 }  // namespace
 
 MeasureSettings parse_measure_settings(const nlohmann::json& block) {
   MeasureSettings s;
-  ForceHistogramSettings& f = s.forces;
-  read_object(
-      block, "measure",
-      {{"forces",
-        [&](const std::string& path, const nlohmann::json& v) {
-          read_object(v, path,
-                      {{"linear_bins", bins_field(f.linear_bins)},
-                       {"linear_max", optional_positive_field(f.linear_max)},
-                       {"log_bins", bins_field(f.log_bins)},
-                       {"log_min", optional_positive_field(f.log_min)},
-                       {"log_max", optional_positive_field(f.log_max)}});
-          if (f.log_min && f.log_max && !(*f.log_max > *f.log_min)) {
-            throw InputError(
-                path + ".log_max",
-                "must exceed log_min = " +
-                    nlohmann::json(*f.log_min)
-                        .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
-                    ", got " +
-                    nlohmann::json(*f.log_max)
-                        .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-          }
-        }},
-       {"plasticity",
-        [&](const std::string& path, const nlohmann::json& v) {
-          read_object(
-              v, path,
-              {{"bins", bins_field(s.plasticity_bins)},
-               {"sliding_tolerance", [&](const std::string& p, const nlohmann::json& t) {
-                  if (!t.is_number() || !(t.get<double>() >= 0) || !(t.get<double>() < 0.5)) {
-                    throw InputError(
-                        p, "must be a number in [0, 0.5), got " +
-                               t.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-                  }
-                  s.sliding_tolerance = t.get<double>();
-                }}});
-        }},
-       {"rdf",
-        [&](const std::string& path, const nlohmann::json& v) {
-          read_object(v, path,
-                      {{"rmax", positive_field(s.rdf_rmax)}, {"dr", positive_field(s.rdf_dr)}});
-          if (s.rdf_rmax / s.rdf_dr > kMaxBins) {
-            throw InputError(
-                path + ".dr",
-                "gives more than " + std::to_string(kMaxBins) + " bins for rmax = " +
-                    nlohmann::json(s.rdf_rmax)
-                        .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
-                    ", got " +
-                    nlohmann::json(s.rdf_dr).dump(-1, ' ', false,
-                                                  nlohmann::json::error_handler_t::replace));
-          }
-          if (s.rdf_dr > s.rdf_rmax) {
-            throw InputError(
-                path + ".dr",
-                "must not exceed rmax = " +
-                    nlohmann::json(s.rdf_rmax)
-                        .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
-                    ", got " +
-                    nlohmann::json(s.rdf_dr).dump(-1, ' ', false,
-                                                  nlohmann::json::error_handler_t::replace));
-          }
-        }},
-       {"coordination",
-        [&](const std::string& path, const nlohmann::json& v) {
-          read_object(v, path, {{"rattler_removal", bool_field(s.rattler_removal)}});
-        }},
-       {"stress", [&](const std::string& path, const nlohmann::json& v) {
-          read_object(v, path, {{"per_particle", bool_field(s.per_particle_stress)}});
-        }}});
+  if (block.is_null()) return s;
+  JsonFields m(block, "measure", "measure");
+  parse_forces(m.object("forces"), s.forces);
+  JsonFields plasticity = m.object("plasticity");
+  s.plasticity_bins = static_cast<int>(plasticity.integer("bins", s.plasticity_bins, 1, kMaxBins));
+  s.sliding_tolerance =
+      plasticity.number("sliding_tolerance", s.sliding_tolerance, Range{0, 0.5, false, true});
+  plasticity.finish();
+  parse_rdf(m.object("rdf"), s);
+  JsonFields coordination = m.object("coordination");
+  s.rattler_removal = coordination.boolean("rattler_removal", s.rattler_removal);
+  coordination.finish();
+  JsonFields stress = m.object("stress");
+  s.per_particle_stress = stress.boolean("per_particle", s.per_particle_stress);
+  stress.finish();
+  m.finish();
+  m.throw_if_failed();
   return s;
 }
 

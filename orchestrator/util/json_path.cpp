@@ -69,11 +69,4 @@ std::string first_difference(const nlohmann::json& a, const nlohmann::json& b,
   return a == b ? "" : (prefix.empty() ? "(root)" : prefix);
 }
 
-std::string show_value(const nlohmann::json& v) {
-  // A string that is not valid UTF-8 would make dump() throw type_error out of the parser.
-  std::string s = v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  if (s.size() > 80) s = s.substr(0, 77) + "...";
-  return s;
-}
-
 }  // namespace jamlab::orch

@@ -17,7 +17,4 @@ void erase_dotted(nlohmann::json& j, const std::string& path);
 std::string first_difference(const nlohmann::json& a, const nlohmann::json& b,
                              const std::string& prefix = "");
 
-// A value for an error message: short JSON, truncated.
-std::string show_value(const nlohmann::json& v);
-
 }  // namespace jamlab::orch

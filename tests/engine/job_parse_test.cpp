@@ -51,6 +51,29 @@ TEST(JobParse, RangeErrorsNameFieldAndValue) {
   expect_refused([](auto& j) { j["protocol"]["phi"] = 0.1; }, "protocol.phi", "0.1");
 }
 
+// One run tells the user every problem of the job, not one per attempt; the first names the
+// field, and a problem caused only by another one (a scale computed from a bad radius) is not
+// reported on top of it.
+TEST(JobParse, EveryProblemIsReportedOnceWithItsPath) {
+  nlohmann::json j = good();
+  j["scene"]["radius"] = -1;
+  j["scene"]["colour"] = "red";
+  j["protocol"]["phi"] = 0.8;
+  j["protocol"]["relax"] = {{"window", "long"}};
+  try {
+    parse_job(j);
+    FAIL() << "accepted " << j.dump();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "scene.radius");
+    EXPECT_EQ(std::string(e.what()),
+              "scene.radius: must lie in (0, inf), got -1; scene.colour: unknown field (value "
+              "\"red\"; known here: damping, density, force_law, friction, material, n, "
+              "poisson_ratio, polydispersity, radius, rotational_damping, seed, shear_modulus); "
+              "protocol.phi: must lie in (0, 0.74), got 0.8; protocol.relax.window: must be an "
+              "integer, got \"long\"");
+  }
+}
+
 TEST(JobParse, TypeAndKeyErrorsNameTheField) {
   expect_refused([](auto& j) { j["scene"]["n"] = "many"; }, "scene.n", "\"many\"");
   expect_refused([](auto& j) { j["scene"]["n"] = 10.5; }, "scene.n", "10.5");

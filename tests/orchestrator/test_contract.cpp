@@ -65,15 +65,16 @@ TEST(Contract, ValidationNamesTheFieldItRefuses) {
     return std::holds_alternative<ResultProblem>(r) ? std::get<ResultProblem>(r).what : "";
   };
   EXPECT_EQ(problem(R"({"status": "converged", "phi": 0.6, "contacts": "12"})"),
-            R"(contacts: "12": expected a number)");
+            R"(contacts: must be a number, got "12")");
   EXPECT_EQ(problem(R"({"status": "converged", "phi": 0.6, "message": 3})"),
-            "message: 3: expected a string");
+            "message: must be a string, got 3");
   EXPECT_EQ(problem(R"({"status": "converged", "phi": 0.6, "classification": "stuck"})"),
-            R"(classification: "stuck": expected one of jammed, unjammed or null)");
+            R"(classification: must be one of jammed, unjammed, got "stuck")");
   EXPECT_EQ(
       problem(R"({"status": "done"})"),
-      R"(status: "done": expected one of converged, not_converged, unstable, error, yielded)");
-  EXPECT_EQ(problem(R"({"status": "not_converged"})"), "phi: missing from a not_converged result");
+      R"(status: must be one of converged, not_converged, unstable, error, yielded, got "done")");
+  EXPECT_EQ(problem(R"({"status": "not_converged"})"),
+            "phi: is required in a not_converged result");
   auto ok =
       parse_worker_result(R"({"status": "converged", "phi": 0.6, "classification": "jammed"})");
   ASSERT_TRUE(std::holds_alternative<WorkerResult>(ok));

@@ -46,8 +46,9 @@ TEST(Cli, ValidateAndBadStudy) {
                 dir / "log2"),
             2);
   std::string log = slurp(dir / "log2");
-  EXPECT_NE(log.find("stages[0].lo: 0.7"), std::string::npos) << log;
-  EXPECT_NE(log.find("stages[0].tolerance: 0"), std::string::npos) << log;
+  EXPECT_NE(log.find("stages[0].lo: must be less than hi (0.6), got 0.7"), std::string::npos)
+      << log;
+  EXPECT_NE(log.find("stages[0].tolerance: must lie in (0, inf), got 0"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(dir / "b.db"));  // nothing runs, nothing is created
 }
 

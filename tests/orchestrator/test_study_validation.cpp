@@ -67,9 +67,9 @@ TEST(StudyValidation, SlurmOptions) {
   s["execution"]["slurm"] = {{"time_limit", "1"}, {"signal_lead_s", 90}};
   expect_problem(s, {"execution.slurm.signal_lead_s", "90", "below the time limit (60 s)"});
   s["execution"]["slurm"] = {{"queue", "short"}};
-  expect_problem(s, {"execution.slurm.queue", "unknown key"});
+  expect_problem(s, {"execution.slurm.queue", "unknown field"});
   s["execution"]["slurm"] = {{"sbatch_args", {"--exclusive", 3}}};
-  expect_problem(s, {"execution.slurm.sbatch_args[1]", "expected a string"});
+  expect_problem(s, {"execution.slurm.sbatch_args[1]", "must be a string"});
 }
 
 TEST(StudyValidation, SeedsIsTheSeedAxisWrittenShort) {
@@ -99,19 +99,19 @@ TEST(StudyValidation, SeedsAndASeedAxisClash) {
 TEST(StudyValidation, UnknownTopLevelKey) {
   json s = valid();
   s["stagez"] = 1;
-  expect_problem(s, {"stagez", "unknown key"});
+  expect_problem(s, {"stagez", "unknown field"});
 }
 
 TEST(StudyValidation, UnknownStageKey) {
   json s = valid();
   s["stages"][1]["tolerence"] = 0.01;
-  expect_problem(s, {"stages[1].tolerence", "0.01", "unknown key"});
+  expect_problem(s, {"stages[1].tolerence", "0.01", "unknown field"});
 }
 
 TEST(StudyValidation, WrongType) {
   json s = valid();
   s["stages"][1]["lo"] = "0.55";
-  expect_problem(s, {"stages[1].lo", "\"0.55\"", "expected a number"});
+  expect_problem(s, {"stages[1].lo", "\"0.55\"", "must be a number"});
 }
 
 TEST(StudyValidation, WrongTypeForInteger) {
@@ -147,15 +147,15 @@ TEST(StudyValidation, LoNotBelowHi) {
 TEST(StudyValidation, ToleranceNotPositive) {
   json s = valid();
   s["stages"][1]["tolerance"] = 0;
-  expect_problem(s, {"stages[1].tolerance", "0", "> 0"});
+  expect_problem(s, {"stages[1].tolerance", "0", "(0, inf)"});
   s["stages"][1]["tolerance"] = -1e-3;
-  expect_problem(s, {"stages[1].tolerance", "-0.001", "> 0"});
+  expect_problem(s, {"stages[1].tolerance", "-0.001", "(0, inf)"});
 }
 
 TEST(StudyValidation, MissingRequiredField) {
   json s = valid();
   s["stages"][1].erase("hi");
-  expect_problem(s, {"stages[1].hi", "missing"});
+  expect_problem(s, {"stages[1].hi", "is required"});
 }
 
 TEST(StudyValidation, UnknownStageKind) {

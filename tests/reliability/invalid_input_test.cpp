@@ -77,7 +77,7 @@ TEST(InvalidInput, UnknownKey) {
 }
 
 TEST(InvalidInput, MissingKey) {
-  study_refused([](json& s) { s.erase("stages"); }, {"stages", "missing"});
+  study_refused([](json& s) { s.erase("stages"); }, {"stages", "is required"});
   study_refused([](json& s) { s["stages"][1].erase("hi"); }, {"stages[1].hi"});
   job_refused([](json& j) { j["scene"].erase("n"); }, "scene.n", "required");
   job_refused([](json& j) { j.erase("protocol"); }, "protocol", "required");
