@@ -25,8 +25,5 @@ constexpr const char* name(UnstableCause c) {
 inline std::ostream& operator<<(std::ostream& o, UnstableCause c) {
   return o << name(c);
 }
-inline std::optional<UnstableCause> parse_unstable_cause(std::string_view s) {
-  return parse_in(kUnstableCauseNames, s);
-}
 
 }  // namespace jamlab::contract

@@ -8,6 +8,7 @@
 #include "contract/atomic_file.hpp"
 #include "contract/json_fields.hpp"
 #include "contract/result_columns.hpp"
+#include "contract/unstable_cause.hpp"
 
 namespace jamlab::contract {
 namespace {
@@ -49,6 +50,8 @@ std::variant<WorkerResult, ResultProblem> parse_worker_result(const std::string&
   WorkerResult r;
   const std::string status = f.choice("status", std::nullopt, names_of(kResultStatusNames));
   r.status = parse_result_status(status).value_or(ResultStatus::error);
+  if (!f.raw("unstable_cause").is_null())
+    f.choice("unstable_cause", std::nullopt, names_of(kUnstableCauseNames));
   if (!f.raw("classification").is_null())
     r.classification = parse_classification(
         f.choice("classification", std::nullopt, names_of(kClassificationNames)));

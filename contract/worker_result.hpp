@@ -27,8 +27,8 @@ struct ResultProblem {
   std::string what;  // "missing", or why the file is corrupt, naming the field
 };
 
-// Every field of kResultColumns has its column's type (or is null), status and
-// classification are words of the contract, and a result holding a packing has its phi.
+// Every field of kResultColumns has its column's type (or is null), status, classification
+// and unstable_cause are words of the contract, and a result holding a packing has its phi.
 std::variant<WorkerResult, ResultProblem> parse_worker_result(const std::string& text);
 std::variant<WorkerResult, ResultProblem> read_worker_result(const std::filesystem::path& file);
 

@@ -33,7 +33,6 @@ void TrajectoryDump::write(const System& sys) {
   }
   std::fputs(out.c_str(), file_);
   last_ = sys.step;
-  ++frames_;
 }
 
 void TrajectoryDump::finish(const System& sys) {

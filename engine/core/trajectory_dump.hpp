@@ -21,13 +21,11 @@ class TrajectoryDump {
   void write(const System& sys);
   // The final state, unless the last frame already is it.
   void finish(const System& sys);
-  long long frames() const { return frames_; }
 
  private:
   std::FILE* file_ = nullptr;
   long long every_;
   long long last_ = -1;
-  long long frames_ = 0;
 };
 
 }  // namespace jamlab

@@ -25,7 +25,6 @@ class Db {
   void exec(std::string_view sql);
   std::int64_t last_insert_id() const { return sqlite3_last_insert_rowid(db_); }
   int changes() const { return sqlite3_changes(db_); }
-  bool in_transaction() const { return !sqlite3_get_autocommit(db_); }
   sqlite3* handle() const { return db_; }
   const std::filesystem::path& file() const { return file_; }
 

@@ -75,6 +75,9 @@ TEST(Contract, ValidationNamesTheFieldItRefuses) {
       R"(status: must be one of converged, not_converged, unstable, error, yielded, got "done")");
   EXPECT_EQ(problem(R"({"status": "not_converged"})"),
             "phi: is required in a not_converged result");
+  EXPECT_EQ(
+      problem(R"({"status": "unstable", "unstable_cause": "gremlins"})"),
+      R"(unstable_cause: must be one of time_step, overlap, runaway, non_finite, got "gremlins")");
   auto ok =
       parse_worker_result(R"({"status": "converged", "phi": 0.6, "classification": "jammed"})");
   ASSERT_TRUE(std::holds_alternative<WorkerResult>(ok));
