@@ -71,67 +71,68 @@ std::vector<std::pair<std::size_t, std::size_t>> find_anomalies(const std::vecto
   return out;
 }
 
-RoundOutcome apply_round(const BisectionParams& p, const BisectionState& s0,
-                         const std::vector<Probe>& round, const std::vector<Probe>& earlier) {
-  BisectionState s = s0;
+namespace {
+
+// The anomalous pairs that involve a probe of this round; pairs among earlier probes were
+// counted when their own round was applied.
+struct RoundAnomalies {
+  int new_pairs = 0;
+  std::set<std::size_t> flagged;  // indices into the round's probes
+};
+
+RoundAnomalies round_anomalies(const std::vector<Probe>& round, const std::vector<Probe>& earlier) {
   std::vector<Probe> all = earlier;
   all.insert(all.end(), round.begin(), round.end());
-  std::set<std::size_t> flagged;
-  int new_pairs = 0;
+  RoundAnomalies a;
   for (auto [i, j] : find_anomalies(all)) {
     bool in_round_i = i >= earlier.size(), in_round_j = j >= earlier.size();
     if (!in_round_i && !in_round_j) continue;  // counted when that round was applied
-    ++new_pairs;
-    if (in_round_i) flagged.insert(i - earlier.size());
-    if (in_round_j) flagged.insert(j - earlier.size());
+    ++a.new_pairs;
+    if (in_round_i) a.flagged.insert(i - earlier.size());
+    if (in_round_j) a.flagged.insert(j - earlier.size());
   }
-  s.anomalies += new_pairs;
-  auto finish = [&](RoundOutcome out) {
-    out.anomalous.assign(flagged.begin(), flagged.end());
-    return out;
-  };
+  return a;
+}
 
-  std::vector<Probe> known;
-  for (const auto& pr : round)
-    if (pr.jammed) known.push_back(pr);
-  if (known.empty()) {
-    s.status = "failed";
-    s.message = fmt::format("every probe of round {} failed", s.round);
-    return finish(RoundOutcome{s, {}, {}});
+// The bisection ends here, schedules nothing, and says why.
+RoundOutcome stopped(BisectionState s, const std::string& status, std::string message) {
+  s.status = status;
+  s.message = std::move(message);
+  return RoundOutcome{s, {}, {}};
+}
+
+// Round 0 of a verified bracket probes lo and hi themselves: lo must come out unjammed and hi
+// jammed, or there is nothing inside the bracket to bisect.
+RoundOutcome verify_bracket(const BisectionParams& p, const BisectionState& s,
+                            const std::vector<Probe>& round) {
+  std::optional<bool> lo_j, hi_j;
+  for (const auto& pr : round) {
+    if (pr.phi == p.lo) lo_j = pr.jammed;
+    if (pr.phi == p.hi) hi_j = pr.jammed;
   }
-
-  bool verification = p.verify_bracket && s.round == 0;
-  if (verification) {
-    std::optional<bool> lo_j, hi_j;
-    for (const auto& pr : round) {
-      if (pr.phi == p.lo) lo_j = pr.jammed;
-      if (pr.phi == p.hi) hi_j = pr.jammed;
-    }
-    if (!lo_j || !hi_j) {
-      s.status = "failed";
-      s.message = fmt::format("the probe at {} failed; the bracket cannot be verified",
-                              !lo_j ? p.lo : p.hi);
-      return finish(RoundOutcome{s, {}, {}});
-    }
-    if (*lo_j && !*hi_j) {
-      s.status = "no_bracket";
-      s.message =
-          fmt::format("non-monotone: jammed at lo = {} but unjammed at hi = {}", p.lo, p.hi);
-      return finish(RoundOutcome{s, {}, {}});
-    }
-    if (*lo_j) {
-      s.status = "no_bracket";
-      s.message = fmt::format("jammed at lo = {}: phi_c is below the bracket", p.lo);
-      return finish(RoundOutcome{s, {}, {}});
-    }
-    if (!*hi_j) {
-      s.status = "no_bracket";
-      s.message = fmt::format("unjammed at hi = {}: phi_c is above the bracket", p.hi);
-      return finish(RoundOutcome{s, {}, {}});
-    }
-    return finish(continue_or_finish(p, s));
+  if (!lo_j || !hi_j) {
+    return stopped(
+        s, "failed",
+        fmt::format("the probe at {} failed; the bracket cannot be verified", !lo_j ? p.lo : p.hi));
   }
+  if (*lo_j && !*hi_j) {
+    return stopped(
+        s, "no_bracket",
+        fmt::format("non-monotone: jammed at lo = {} but unjammed at hi = {}", p.lo, p.hi));
+  }
+  if (*lo_j) {
+    return stopped(s, "no_bracket",
+                   fmt::format("jammed at lo = {}: phi_c is below the bracket", p.lo));
+  }
+  if (!*hi_j) {
+    return stopped(s, "no_bracket",
+                   fmt::format("unjammed at hi = {}: phi_c is above the bracket", p.hi));
+  }
+  return continue_or_finish(p, s);
+}
 
+// The bracket shrunk to the lowest jammed probe and, below it, the highest unjammed one.
+BisectionState narrow_bracket(BisectionState s, const std::vector<Probe>& known) {
   double hi = s.hi, lo = s.lo;
   for (const auto& pr : known)
     if (*pr.jammed && pr.phi < hi) hi = pr.phi;
@@ -139,7 +140,30 @@ RoundOutcome apply_round(const BisectionParams& p, const BisectionState& s0,
     if (!*pr.jammed && pr.phi > lo && pr.phi < hi) lo = pr.phi;
   s.lo = lo;
   s.hi = hi;
-  return finish(continue_or_finish(p, s));
+  return s;
+}
+
+}  // namespace
+
+RoundOutcome apply_round(const BisectionParams& p, const BisectionState& s0,
+                         const std::vector<Probe>& round, const std::vector<Probe>& earlier) {
+  BisectionState s = s0;
+  const RoundAnomalies anomalies = round_anomalies(round, earlier);
+  s.anomalies += anomalies.new_pairs;
+  auto finish = [&](RoundOutcome out) {
+    out.anomalous.assign(anomalies.flagged.begin(), anomalies.flagged.end());
+    return out;
+  };
+
+  std::vector<Probe> known;
+  for (const auto& pr : round)
+    if (pr.jammed) known.push_back(pr);
+  if (known.empty())
+    return finish(stopped(s, "failed", fmt::format("every probe of round {} failed", s.round)));
+
+  bool verification = p.verify_bracket && s.round == 0;
+  if (verification) return finish(verify_bracket(p, s, round));
+  return finish(continue_or_finish(p, narrow_bracket(s, known)));
 }
 
 }  // namespace jamlab::orch
