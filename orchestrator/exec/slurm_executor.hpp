@@ -59,6 +59,17 @@ class SlurmExecutor : public Executor {
     double unknown_since = 0;  // 0: Slurm knows it
   };
   std::vector<Completion> poll();
+  // Runs sbatch until it hands back a job id (or a job by this name turns up); throws
+  // SlurmSubmitError after opt_.submit_tries refusals.
+  std::string submit(const std::vector<std::string>& argv, const std::string& name);
+  // Starts tracking the attempts of a submitted batch; their launch records.
+  std::vector<std::pair<std::int64_t, LaunchInfo>> track(const std::vector<LaunchRequest>& batch,
+                                                         const std::string& job_id);
+  // query() for every tracked task.
+  std::vector<SlurmJobRecord> query_tasks();
+  // Whether task t has ended, by its record `found` (null: no Slurm command knows it) or else
+  // by its result file; fills c when it has. Updates what t remembers of Slurm.
+  bool settled(Task& t, const SlurmJobRecord* found, double now, Completion& c);
   // The job (array) id of the job with this name (names are unique per submission).
   std::optional<std::string> job_named(const std::string& job_name);
   // Records for the given jobs from scontrol, then sacct, then sacct -c.
