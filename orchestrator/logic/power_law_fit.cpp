@@ -54,17 +54,97 @@ std::pair<double, double> line(const std::vector<double>& x, const std::vector<d
   return {(sy - c1 * sx) / n, c1};
 }
 
+// The points the model can take: finite, with a positive pressure (its log is fitted).
+std::vector<ScalingPoint> usable_points(const std::vector<ScalingPoint>& points) {
+  std::vector<ScalingPoint> pts;
+  for (const auto& p : points)
+    if (std::isfinite(p.phi) && std::isfinite(p.pressure) && p.pressure > 0 && std::isfinite(p.z))
+      pts.push_back(p);
+  return pts;
+}
+
+// Starting values from straight lines: log P vs log d, and Z vs sqrt(d), with d = phi - pc0.
+Eigen::VectorXd starting_values(const std::vector<ScalingPoint>& pts, double pc0, bool free_phi_c) {
+  std::vector<double> lx, ly, sx, zy;
+  for (const auto& p : pts) {
+    double d = p.phi - pc0;
+    lx.push_back(std::log(d));
+    ly.push_back(std::log(p.pressure));
+    sx.push_back(std::sqrt(d));
+    zy.push_back(p.z);
+  }
+  auto [la, al] = line(lx, ly);
+  auto [zc, bb] = line(sx, zy);
+  Eigen::VectorXd x(free_phi_c ? 6 : 5);
+  x << la, al, zc, bb, 0.5;
+  if (free_phi_c) x[5] = pc0;
+  return x;
+}
+
+// Levenberg-Marquardt from x, which it overwrites with the minimum found.
+void minimise(const Model& m, Eigen::VectorXd& x) {
+  Eigen::NumericalDiff<Model> nd(m);
+  Eigen::LevenbergMarquardt<Eigen::NumericalDiff<Model>> lm(nd);
+  lm.parameters.maxfev = 4000;
+  lm.parameters.xtol = 1e-12;
+  lm.parameters.ftol = 1e-12;
+  lm.minimize(x);
+}
+
+// Weights each block by 1 / its residual scale at x, so that neither block outweighs the other
+// by its units alone.
+void reweight_blocks(Model& model, const Eigen::VectorXd& x) {
+  const int n = static_cast<int>(model.pts->size());
+  const int np = model.inputs();
+  Eigen::VectorXd f(model.values());
+  model(x, f);
+  double sp = 0, sz = 0;
+  for (int i = 0; i < n; ++i) sp += f[2 * i] * f[2 * i], sz += f[2 * i + 1] * f[2 * i + 1];
+  int dof_block = std::max(1, n - np / 2);
+  sp = std::sqrt(sp / dof_block);
+  sz = std::sqrt(sz / dof_block);
+  model.wp = 1.0 / std::max(sp, 1e-12);
+  model.wz = 1.0 / std::max(sz, 1e-12);
+}
+
+// The covariance s^2 (J^T J)^-1 of the parameters at x; nullopt when the fit is degenerate
+// (J^T J singular, or x not finite).
+std::optional<Eigen::MatrixXd> covariance(const Model& model, const Eigen::VectorXd& x) {
+  const int np = model.inputs();
+  Eigen::VectorXd f(model.values());
+  model(x, f);
+  Eigen::NumericalDiff<Model> nd(model);
+  Eigen::MatrixXd jac(model.values(), np);
+  nd.df(x, jac);
+  int dof = model.values() - np;
+  double s2 = dof > 0 ? f.squaredNorm() / dof : 0;
+  Eigen::MatrixXd jtj = jac.transpose() * jac;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(jtj);
+  if (!lu.isInvertible() || !x.allFinite()) return std::nullopt;
+  return Eigen::MatrixXd(s2 * lu.inverse());
+}
+
+// The fitted parameters and their standard errors; A is fitted as log A.
+void set_estimates(ScalingFit& r, const Eigen::VectorXd& x, const Eigen::MatrixXd& cov,
+                   std::optional<double> fixed_phi_c) {
+  auto se = [&](int i) { return std::sqrt(std::max(cov(i, i), 0.0)); };
+  r.a = std::exp(x[0]);
+  r.a_se = r.a * se(0);
+  r.alpha = x[1], r.alpha_se = se(1);
+  r.z_c = x[2], r.z_c_se = se(2);
+  r.b = x[3], r.b_se = se(3);
+  r.beta = x[4], r.beta_se = se(4);
+  r.phi_c = fixed_phi_c ? *fixed_phi_c : x[5];
+  r.phi_c_se = fixed_phi_c ? 0 : se(5);
+}
+
 }  // namespace
 
 ScalingFit fit_scaling(const std::vector<ScalingPoint>& points, std::optional<double> fixed_phi_c,
                        double phi_c_guess) {
   ScalingFit r;
-  std::vector<ScalingPoint> pts;
-  for (const auto& p : points)
-    if (std::isfinite(p.phi) && std::isfinite(p.pressure) && p.pressure > 0 && std::isfinite(p.z))
-      pts.push_back(p);
+  std::vector<ScalingPoint> pts = usable_points(points);
   r.n = static_cast<int>(pts.size());
-  int np = fixed_phi_c ? 5 : 6;
   // Each block has half the parameters (3 with phi_c shared): need more points than that.
   if (r.n < 4) {
     r.message = fmt::format("{} usable points (positive pressure), need at least 4", r.n);
@@ -87,65 +167,19 @@ ScalingFit fit_scaling(const std::vector<ScalingPoint>& points, std::optional<do
   double pc0 = fixed_phi_c ? *fixed_phi_c : phi_c_guess;
   if (!fixed_phi_c && !(pc0 < min_phi)) pc0 = min_phi - 0.1 * std::max(max_phi - min_phi, 1e-6);
 
-  // Starting values from straight lines: log P vs log d, and Z vs sqrt(d).
-  std::vector<double> lx, ly, sx, zy;
-  for (const auto& p : pts) {
-    double d = p.phi - pc0;
-    lx.push_back(std::log(d));
-    ly.push_back(std::log(p.pressure));
-    sx.push_back(std::sqrt(d));
-    zy.push_back(p.z);
-  }
-  auto [la, al] = line(lx, ly);
-  auto [zc, bb] = line(sx, zy);
-  Eigen::VectorXd x(np);
-  x << la, al, zc, bb, 0.5;
-  if (!fixed_phi_c) x[5] = pc0;
-
+  Eigen::VectorXd x = starting_values(pts, pc0, !fixed_phi_c);
   Model model{&pts, fixed_phi_c};
-  auto solve = [&](Model& m) {
-    Eigen::NumericalDiff<Model> nd(m);
-    Eigen::LevenbergMarquardt<Eigen::NumericalDiff<Model>> lm(nd);
-    lm.parameters.maxfev = 4000;
-    lm.parameters.xtol = 1e-12;
-    lm.parameters.ftol = 1e-12;
-    return lm.minimize(x);
-  };
-  solve(model);
+  minimise(model, x);
   // Reweight each block by its residual scale, then refit.
-  Eigen::VectorXd f(model.values());
-  model(x, f);
-  double sp = 0, sz = 0;
-  for (int i = 0; i < r.n; ++i) sp += f[2 * i] * f[2 * i], sz += f[2 * i + 1] * f[2 * i + 1];
-  int dof_block = std::max(1, r.n - np / 2);
-  sp = std::sqrt(sp / dof_block);
-  sz = std::sqrt(sz / dof_block);
-  model.wp = 1.0 / std::max(sp, 1e-12);
-  model.wz = 1.0 / std::max(sz, 1e-12);
-  solve(model);
+  reweight_blocks(model, x);
+  minimise(model, x);
 
-  model(x, f);
-  Eigen::NumericalDiff<Model> nd(model);
-  Eigen::MatrixXd jac(model.values(), np);
-  nd.df(x, jac);
-  int dof = model.values() - np;
-  double s2 = dof > 0 ? f.squaredNorm() / dof : 0;
-  Eigen::MatrixXd jtj = jac.transpose() * jac;
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(jtj);
-  if (!lu.isInvertible() || !x.allFinite()) {
+  const std::optional<Eigen::MatrixXd> cov = covariance(model, x);
+  if (!cov) {
     r.message = "the fit is degenerate (singular normal matrix)";
     return r;
   }
-  Eigen::MatrixXd cov = s2 * lu.inverse();
-  auto se = [&](int i) { return std::sqrt(std::max(cov(i, i), 0.0)); };
-  r.a = std::exp(x[0]);
-  r.a_se = r.a * se(0);
-  r.alpha = x[1], r.alpha_se = se(1);
-  r.z_c = x[2], r.z_c_se = se(2);
-  r.b = x[3], r.b_se = se(3);
-  r.beta = x[4], r.beta_se = se(4);
-  r.phi_c = fixed_phi_c ? *fixed_phi_c : x[5];
-  r.phi_c_se = fixed_phi_c ? 0 : se(5);
+  set_estimates(r, x, *cov, fixed_phi_c);
   if (!fixed_phi_c && r.phi_c >= min_phi) {
     r.message = fmt::format("fitted phi_c = {} is not below the smallest phi {}", r.phi_c, min_phi);
     return r;
