@@ -81,71 +81,107 @@ Eigen::Vector2d maximise_probit(const std::vector<LabelledProbe>& probes, double
   return x;
 }
 
+// Each seed's cluster number mapped to 0..K-1, in increasing order.
+std::map<int, int> index_clusters(const std::vector<LabelledProbe>& probes) {
+  std::map<int, int> cluster_index;
+  for (const auto& p : probes) cluster_index.emplace(p.cluster, 0);
+  int k = 0;
+  for (auto& [c, i] : cluster_index) i = k++;
+  return cluster_index;
+}
+
+// Where the probes lie: their whole range, and the edges of the jammed and unjammed sets
+// (infinite when a set is empty).
+struct ProbeSpan {
+  double max_unjammed = -INFINITY, min_jammed = INFINITY, lo = INFINITY, hi = -INFINITY;
+};
+
+ProbeSpan span_of(const std::vector<LabelledProbe>& probes) {
+  ProbeSpan s;
+  for (const auto& p : probes) {
+    if (p.jammed)
+      s.min_jammed = std::min(s.min_jammed, p.phi);
+    else
+      s.max_unjammed = std::max(s.max_unjammed, p.phi);
+    s.lo = std::min(s.lo, p.phi), s.hi = std::max(s.hi, p.phi);
+  }
+  return s;
+}
+
+// The two halves of the sandwich at x: the bread h, the information of (a, b), and the meat,
+// the sum over seeds of the outer product of each seed's total score.
+struct Sandwich {
+  Eigen::Matrix2d h = Eigen::Matrix2d::Zero(), meat = Eigen::Matrix2d::Zero();
+};
+
+Sandwich sandwich_at(const std::vector<LabelledProbe>& probes,
+                     const std::map<int, int>& cluster_index, double centre,
+                     const Eigen::Vector2d& x) {
+  Sandwich sw;
+  std::vector<Eigen::Vector2d> score(cluster_index.size(), Eigen::Vector2d::Zero());
+  for (const auto& p : probes) {
+    double u = p.phi - centre;
+    Derivs d = derivs(x[0] + x[1] * u, p.jammed);
+    Eigen::Vector2d j(1, u);
+    sw.h += d.h * j * j.transpose();
+    score[cluster_index.at(p.cluster)] += d.g * j;
+  }
+  for (const auto& s : score) sw.meat += s * s.transpose();
+  return sw;
+}
+
+// Variance of phi_half (gradient `grad` in (a, b)) from the CR1 sandwich; a single cluster
+// has no spread between seeds to measure, and falls back to the model's own information.
+double robust_variance(const Sandwich& sw, int clusters, const Eigen::Vector2d& grad) {
+  Eigen::Matrix2d hinv = sw.h.inverse();
+  double cr1 = clusters > 1 ? static_cast<double>(clusters) / (clusters - 1) : 1;
+  Eigen::Matrix2d cov = clusters > 1 ? Eigen::Matrix2d(cr1 * hinv * sw.meat * hinv) : hinv;
+  return grad.dot(cov * grad);
+}
+
 }  // namespace
 
 JammingWindow fit_jamming_window(const std::vector<LabelledProbe>& probes, double min_width) {
   JammingWindow r;
   r.probes = static_cast<int>(probes.size());
-  std::map<int, int> cluster_index;
-  for (const auto& p : probes) cluster_index.emplace(p.cluster, 0);
+  const std::map<int, int> cluster_index = index_clusters(probes);
   r.clusters = static_cast<int>(cluster_index.size());
-  int k = 0;
-  for (auto& [c, i] : cluster_index) i = k++;
-  double max_unjammed = -INFINITY, min_jammed = INFINITY, lo = INFINITY, hi = -INFINITY;
-  for (const auto& p : probes) {
-    if (p.jammed)
-      min_jammed = std::min(min_jammed, p.phi);
-    else
-      max_unjammed = std::max(max_unjammed, p.phi);
-    lo = std::min(lo, p.phi), hi = std::max(hi, p.phi);
-  }
-  if (!std::isfinite(max_unjammed) || !std::isfinite(min_jammed)) {
+  const ProbeSpan span = span_of(probes);
+  if (!std::isfinite(span.max_unjammed) || !std::isfinite(span.min_jammed)) {
     r.message = "needs at least one jammed and one unjammed probe";
     return r;
   }
   // w >= min_width / 2 keeps separable data finite: the likelihood would push w to 0.
   const double b_max = 2.0 / std::max(min_width, 1e-12);
-  const double centre = 0.5 * (lo + hi);
+  const double centre = 0.5 * (span.lo + span.hi);
   // Parameters (a, b) of eta = a + b (phi - centre); centring keeps the Hessian well scaled.
   bool at_bound = false;
-  const Eigen::Vector2d x =
-      maximise_probit(probes, centre, b_max,
-                      Eigen::Vector2d(0, std::min(b_max, 2.0 / std::max(hi - lo, 1e-9))), at_bound);
+  const Eigen::Vector2d x = maximise_probit(
+      probes, centre, b_max,
+      Eigen::Vector2d(0, std::min(b_max, 2.0 / std::max(span.hi - span.lo, 1e-9))), at_bound);
   if (!(x[1] > 0)) {
     r.message = "the probes fall as often below phi_c as above it: no rising window";
     return r;
   }
-  r.unresolved = min_jammed > max_unjammed;
+  r.unresolved = span.min_jammed > span.max_unjammed;
   // Cluster-robust (sandwich) covariance with seeds as clusters, CR1 factor K / (K - 1): the
   // probes of one compression share one random start, so the model's own information would
   // count each near-threshold probe of a seed as a fresh draw.
-  Eigen::Matrix2d h = Eigen::Matrix2d::Zero(), meat = Eigen::Matrix2d::Zero();
-  std::vector<Eigen::Vector2d> score(r.clusters, Eigen::Vector2d::Zero());
-  for (const auto& p : probes) {
-    double u = p.phi - centre;
-    Derivs d = derivs(x[0] + x[1] * u, p.jammed);
-    Eigen::Vector2d j(1, u);
-    h += d.h * j * j.transpose();
-    score[cluster_index[p.cluster]] += d.g * j;
-  }
-  for (const auto& s : score) meat += s * s.transpose();
+  const Sandwich sw = sandwich_at(probes, cluster_index, centre, x);
   double mu = centre - x[0] / x[1];
   Eigen::Vector2d grad(-1 / x[1], x[0] / (x[1] * x[1]));  // d mu / d(a, b)
   double var = 0;
   if (r.unresolved || at_bound) {
     // b sits on its bound: only a is free, and phi_half is known to within the gap.
-    double gap = std::max(min_jammed - max_unjammed, 0.0);
+    double gap = std::max(span.min_jammed - span.max_unjammed, 0.0);
     // Unresolved: every phi in the gap fits the probes equally well, so phi_half is uniform
     // over it.
     if (r.unresolved)
-      mu = 0.5 * (min_jammed + max_unjammed), var = gap * gap / 12;
+      mu = 0.5 * (span.min_jammed + span.max_unjammed), var = gap * gap / 12;
     else
-      var = h(0, 0) > 0 ? 1 / (x[1] * x[1] * h(0, 0)) : 0;
+      var = sw.h(0, 0) > 0 ? 1 / (x[1] * x[1] * sw.h(0, 0)) : 0;
   } else {
-    Eigen::Matrix2d hinv = h.inverse();
-    double cr1 = r.clusters > 1 ? static_cast<double>(r.clusters) / (r.clusters - 1) : 1;
-    Eigen::Matrix2d cov = r.clusters > 1 ? Eigen::Matrix2d(cr1 * hinv * meat * hinv) : hinv;
-    var = grad.dot(cov * grad);
+    var = robust_variance(sw, r.clusters, grad);
   }
   r.phi_half = mu;
   r.phi_half_se = std::sqrt(std::max(var, 0.0));
