@@ -123,6 +123,115 @@ double parse_cubic_lattice(const LineReader& reader, const std::string& text) {
   return m[0];
 }
 
+// Only the keys write_extxyz writes: any other is a typo or something this reader would drop.
+void check_comment_keys(const LineReader& reader, const std::map<std::string, std::string>& pairs) {
+  for (const auto& [key, value] : pairs) {
+    static const char* allowed[] = {"Lattice", "Properties", "pbc", "Time", "step", "friction"};
+    bool ok = false;
+    for (const char* a : allowed) ok = ok || key == a;
+    if (!ok) reader.fail("unknown key " + key + "=" + value);
+  }
+}
+
+// The comment line (line 2): sets the box, the friction, the time and the step of `file`, and
+// returns the columns of the particle lines.
+std::vector<Column> read_comment_line(const LineReader& reader, const std::string& line,
+                                      ExtxyzFile& file) {
+  const auto pairs = parse_comment_line(reader, line);
+  check_comment_keys(reader, pairs);
+  Packing& p = file.packing;
+  p.box = parse_cubic_lattice(reader, need_key(reader, pairs, "Lattice"));
+  const auto columns = parse_properties(reader, need_key(reader, pairs, "Properties"));
+  if (need_key(reader, pairs, "pbc") != "T T T") reader.fail("pbc must be \"T T T\"");
+  file.extras.time = need_finite(reader, need_key(reader, pairs, "Time"), "Time");
+  file.extras.step = need_int(reader, need_key(reader, pairs, "step"), "step");
+  p.friction = need_double(reader, need_key(reader, pairs, "friction"), "friction");
+  if (!(p.friction >= 0))
+    reader.fail("friction must be >= 0 or inf, found " + pairs.at("friction"));
+  return columns;
+}
+
+// Every particle line holds at least two bytes per field: a count beyond what the file can
+// hold is corrupt, and must be refused before it sizes any array.
+void check_count_fits(const LineReader& reader, const std::string& path, std::int64_t count) {
+  std::error_code size_error;
+  const auto file_bytes = std::filesystem::file_size(path, size_error);
+  if (!size_error && static_cast<std::uintmax_t>(count) > file_bytes / 2)
+    reader.fail("particle count " + std::to_string(count) + " cannot fit in a file of " +
+                std::to_string(file_bytes) + " bytes");
+}
+
+// Room for n particles in every array the columns fill; the others stay empty.
+void size_arrays(ExtxyzFile& file, const std::vector<Column>& columns, std::size_t n) {
+  Packing& p = file.packing;
+  p.position.resize(n);
+  p.radius.resize(n);
+  for (const Column& c : columns) {
+    if (c.name == "mass") p.mass.resize(n);
+    if (c.name == "velo") p.velocity.resize(n);
+    if (c.name == "omega") file.extras.omega.resize(n);
+    if (c.name == "force") file.extras.force.resize(n);
+  }
+}
+
+// The fields of one particle line, taken in Properties order.
+struct ParticleFields {
+  const LineReader& reader;
+  std::vector<std::string_view> fields;
+  std::size_t f = 0;
+
+  std::string_view next() { return fields[f++]; }
+
+  // A start file feeds the integrator: NaN or inf anywhere would only surface later as a
+  // confusing "unstable" run.
+  Vec vec(const std::string& what) {
+    Vec v;
+    for (double& x : v) x = need_finite(reader, next(), what);
+    return v;
+  }
+};
+
+// Column c of particle i, from its next fields.
+void read_column(const Column& c, std::size_t i, ParticleFields& in, ExtxyzFile& file) {
+  const LineReader& reader = in.reader;
+  Packing& p = file.packing;
+  if (c.name == "id") {
+    const std::int64_t id = need_int(reader, in.next(), "id");
+    if (id != static_cast<std::int64_t>(i)) {
+      reader.fail("id " + std::to_string(id) + " where " + std::to_string(i) +
+                  " was expected (ids must be 0..N-1 in order)");
+    }
+  } else if (c.name == "pos") {
+    p.position[i] = in.vec("pos");
+    for (double x : p.position[i])
+      if (!std::isfinite(x))
+        reader.fail("position of particle " + std::to_string(i) + " is not finite");
+  } else if (c.name == "radius") {
+    p.radius[i] = need_double(reader, in.next(), "radius");
+    if (!(p.radius[i] > 0) || !std::isfinite(p.radius[i]))
+      reader.fail("radius of particle " + std::to_string(i) + " must be finite and > 0");
+  } else if (c.name == "mass") {
+    p.mass[i] = need_finite(reader, in.next(), "mass");
+  } else if (c.name == "velo") {
+    p.velocity[i] = in.vec("velo");
+  } else if (c.name == "omega") {
+    file.extras.omega[i] = in.vec("omega");
+  } else if (c.name == "force") {
+    file.extras.force[i] = in.vec("force");
+  }
+}
+
+// Particle i from its line, which must hold exactly `width` fields.
+void read_particle(const LineReader& reader, const std::string& line, std::size_t i,
+                   const std::vector<Column>& columns, std::size_t width, ExtxyzFile& file) {
+  ParticleFields in{reader, split_whitespace(line)};
+  if (in.fields.size() != width) {
+    reader.fail("expected " + std::to_string(width) + " fields, found " +
+                std::to_string(in.fields.size()));
+  }
+  for (const Column& c : columns) read_column(c, i, in, file);
+}
+
 }  // namespace
 
 void write_extxyz(const std::string& path, const Packing& packing, const ExtxyzExtras& extras) {
@@ -171,86 +280,19 @@ ExtxyzFile read_extxyz(const std::string& path) {
   const std::int64_t count = need_int(reader, line, "particle count");
   if (count < 0) reader.fail("negative particle count " + line);
   if (!reader.next(line)) reader.fail("missing the comment line (Lattice=..., Properties=...)");
-  const auto pairs = parse_comment_line(reader, line);
-  for (const auto& [key, value] : pairs) {
-    static const char* allowed[] = {"Lattice", "Properties", "pbc", "Time", "step", "friction"};
-    bool ok = false;
-    for (const char* a : allowed) ok = ok || key == a;
-    if (!ok) reader.fail("unknown key " + key + "=" + value);
-  }
   ExtxyzFile file;
-  Packing& p = file.packing;
-  p.box = parse_cubic_lattice(reader, need_key(reader, pairs, "Lattice"));
-  const auto columns = parse_properties(reader, need_key(reader, pairs, "Properties"));
-  if (need_key(reader, pairs, "pbc") != "T T T") reader.fail("pbc must be \"T T T\"");
-  file.extras.time = need_finite(reader, need_key(reader, pairs, "Time"), "Time");
-  file.extras.step = need_int(reader, need_key(reader, pairs, "step"), "step");
-  p.friction = need_double(reader, need_key(reader, pairs, "friction"), "friction");
-  if (!(p.friction >= 0))
-    reader.fail("friction must be >= 0 or inf, found " + pairs.at("friction"));
-
-  // Every particle line holds at least two bytes per field: a count beyond what the file can
-  // hold is corrupt, and must be refused before it sizes any array.
-  std::error_code size_error;
-  const auto file_bytes = std::filesystem::file_size(path, size_error);
-  if (!size_error && static_cast<std::uintmax_t>(count) > file_bytes / 2)
-    reader.fail("particle count " + std::to_string(count) + " cannot fit in a file of " +
-                std::to_string(file_bytes) + " bytes");
+  const auto columns = read_comment_line(reader, line, file);
+  check_count_fits(reader, path, count);
   const auto n = static_cast<std::size_t>(count);
   std::size_t width = 0;
   for (const Column& c : columns) width += c.width;
-  p.position.resize(n);
-  p.radius.resize(n);
-  for (const Column& c : columns) {
-    if (c.name == "mass") p.mass.resize(n);
-    if (c.name == "velo") p.velocity.resize(n);
-    if (c.name == "omega") file.extras.omega.resize(n);
-    if (c.name == "force") file.extras.force.resize(n);
-  }
+  size_arrays(file, columns, n);
   for (std::size_t i = 0; i < n; ++i) {
     if (!reader.next(line)) {
       reader.fail("file ends after " + std::to_string(i) + " of " + std::to_string(n) +
                   " particle lines");
     }
-    const auto fields = split_whitespace(line);
-    if (fields.size() != width) {
-      reader.fail("expected " + std::to_string(width) + " fields, found " +
-                  std::to_string(fields.size()));
-    }
-    std::size_t f = 0;
-    // A start file feeds the integrator: NaN or inf anywhere would only surface later as a
-    // confusing "unstable" run.
-    auto vec = [&](const std::string& what) {
-      Vec v;
-      for (double& x : v) x = need_finite(reader, fields[f++], what);
-      return v;
-    };
-    for (const Column& c : columns) {
-      if (c.name == "id") {
-        const std::int64_t id = need_int(reader, fields[f++], "id");
-        if (id != static_cast<std::int64_t>(i)) {
-          reader.fail("id " + std::to_string(id) + " where " + std::to_string(i) +
-                      " was expected (ids must be 0..N-1 in order)");
-        }
-      } else if (c.name == "pos") {
-        p.position[i] = vec("pos");
-        for (double x : p.position[i])
-          if (!std::isfinite(x))
-            reader.fail("position of particle " + std::to_string(i) + " is not finite");
-      } else if (c.name == "radius") {
-        p.radius[i] = need_double(reader, fields[f++], "radius");
-        if (!(p.radius[i] > 0) || !std::isfinite(p.radius[i]))
-          reader.fail("radius of particle " + std::to_string(i) + " must be finite and > 0");
-      } else if (c.name == "mass") {
-        p.mass[i] = need_finite(reader, fields[f++], "mass");
-      } else if (c.name == "velo") {
-        p.velocity[i] = vec("velo");
-      } else if (c.name == "omega") {
-        file.extras.omega[i] = vec("omega");
-      } else if (c.name == "force") {
-        file.extras.force[i] = vec("force");
-      }
-    }
+    read_particle(reader, line, i, columns, width, file);
   }
   while (reader.next(line)) {
     if (!split_whitespace(line).empty()) {
