@@ -23,6 +23,105 @@ std::vector<double> draw_radii(const SceneSpec& s) {
   return r;
 }
 
+namespace {
+
+// The particles placed so far, binned in a cubic cell grid with cells no smaller than the
+// largest diameter: a trial position can only touch particles in its own or the 26
+// neighbouring cells, so each test costs a few distances instead of one per placed particle.
+class InsertionGrid {
+ public:
+  InsertionGrid(double edge, double rmax)
+      : cells_(std::max(1, static_cast<int>(edge / (2 * rmax)))),
+        inv_cell_(cells_ / edge),
+        bins_(static_cast<std::size_t>(cells_) * cells_ * cells_) {}
+
+  // Fewer than 3 cells a side: the neighbouring cells would be the same cells seen again, so
+  // only a position's own cell is searched and the caller must test every placed particle.
+  bool tiny() const { return cells_ < 3; }
+
+  // Whether particle i at x keeps clear of every particle binned near x.
+  bool clear(const Vec3& x, std::size_t i, const std::vector<double>& radii,
+             const std::vector<Vec3>& pos, const PeriodicBox& box) const {
+    const int cx = coord(x.x), cy = coord(x.y), cz = coord(x.z);
+    const int reach = cells_ >= 3 ? 1 : 0;
+    for (int dz = -reach; dz <= reach; ++dz)
+      for (int dy = -reach; dy <= reach; ++dy)
+        for (int dx = -reach; dx <= reach; ++dx) {
+          for (std::uint32_t j : bins_[bin(cx + dx, cy + dy, cz + dz)]) {
+            const Vec3 d = box.minimum_image(x - pos[j]);
+            const double touch = radii[i] + radii[j];
+            if (dot(d, d) < touch * touch) return false;
+          }
+        }
+    return true;
+  }
+
+  void insert(const Vec3& x, std::size_t i) {
+    bins_[bin(coord(x.x), coord(x.y), coord(x.z))].push_back(static_cast<std::uint32_t>(i));
+  }
+
+ private:
+  int coord(double x) const { return std::min(cells_ - 1, static_cast<int>(x * inv_cell_)); }
+
+  // The bin of cell (cx, cy, cz), each coordinate taken periodically (one box away at most).
+  std::size_t bin(int cx, int cy, int cz) const {
+    return ((static_cast<std::size_t>((cz + cells_) % cells_) * cells_) + (cy + cells_) % cells_) *
+               cells_ +
+           (cx + cells_) % cells_;
+  }
+
+  int cells_;
+  double inv_cell_;
+  std::vector<std::vector<std::uint32_t>> bins_;
+};
+
+// Whether particle i at x keeps clear of all particles placed before it (0..i-1).
+bool clear_of_all(const Vec3& x, std::size_t i, const std::vector<double>& radii,
+                  const std::vector<Vec3>& pos, const PeriodicBox& box) {
+  for (std::size_t j = 0; j < i; ++j) {
+    const Vec3 d = box.minimum_image(x - pos[j]);
+    if (dot(d, d) < (radii[i] + radii[j]) * (radii[i] + radii[j])) return false;
+  }
+  return true;
+}
+
+// Draws uniform positions for particle i until one overlaps no particle placed before it;
+// false when none of max_tries does.
+bool place_particle(std::size_t i, const std::vector<double>& radii, RandomStream& rng,
+                    InsertionGrid& grid, System& sys) {
+  Particles& p = sys.particles;
+  const double edge = sys.box.edge;
+  const long long max_tries = 100000;
+  for (long long attempt = 0; attempt < max_tries; ++attempt) {
+    const Vec3 x{rng.uniform() * edge, rng.uniform() * edge, rng.uniform() * edge};
+    bool clear = grid.clear(x, i, radii, p.pos, sys.box);
+    if (grid.tiny() && clear) clear = clear_of_all(x, i, radii, p.pos, sys.box);
+    if (clear) {
+      p.pos[i] = x;
+      grid.insert(x, i);
+      return true;
+    }
+  }
+  return false;
+}
+
+// Insertion order is random in space; store particles along a Morton curve instead so that
+// the force loop finds a particle's neighbours near it in memory. Particles move little
+// from here on (affine compression, then relaxation), so one ordering serves the run.
+void store_in_morton_order(const std::vector<double>& radii, System& sys) {
+  Particles& p = sys.particles;
+  const std::size_t n = radii.size();
+  const double rmax = radii.front();
+  const std::vector<std::uint32_t> order = morton_order(p.pos, sys.box, 2 * rmax);
+  std::vector<Vec3> pos(n);
+  std::vector<double> rad(n);
+  for (std::size_t k = 0; k < n; ++k) pos[k] = p.pos[order[k]], rad[k] = radii[order[k]];
+  p.pos.swap(pos);
+  p.radius.swap(rad);
+}
+
+}  // namespace
+
 void random_start(const SceneSpec& s, double phi, System& sys) {
   Particles& p = sys.particles;
   std::vector<double> radii = draw_radii(s);
@@ -35,63 +134,14 @@ void random_start(const SceneSpec& s, double phi, System& sys) {
   const double edge = std::cbrt(p.solid_volume() / phi);
   sys.box.edge = edge;
   RandomStream rng(s.seed);
-  // Cell grid with cells no smaller than the largest diameter.
-  const double rmax = radii.front();
-  const int cells = std::max(1, static_cast<int>(edge / (2 * rmax)));
-  const double inv_cell = cells / edge;
-  std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(cells) * cells * cells);
-  auto coord = [&](double x) { return std::min(cells - 1, static_cast<int>(x * inv_cell)); };
-  const long long max_tries = 100000;
+  InsertionGrid grid(edge, radii.front());
   for (std::size_t i = 0; i < n; ++i) {
-    bool placed = false;
-    for (long long attempt = 0; attempt < max_tries && !placed; ++attempt) {
-      const Vec3 x{rng.uniform() * edge, rng.uniform() * edge, rng.uniform() * edge};
-      const int cx = coord(x.x), cy = coord(x.y), cz = coord(x.z);
-      bool clear = true;
-      const int reach = cells >= 3 ? 1 : 0;
-      for (int dz = -reach; dz <= reach && clear; ++dz)
-        for (int dy = -reach; dy <= reach && clear; ++dy)
-          for (int dx = -reach; dx <= reach && clear; ++dx) {
-            const std::size_t c = ((static_cast<std::size_t>((cz + dz + cells) % cells) * cells) +
-                                   (cy + dy + cells) % cells) *
-                                      cells +
-                                  (cx + dx + cells) % cells;
-            for (std::uint32_t j : grid[c]) {
-              const Vec3 d = sys.box.minimum_image(x - p.pos[j]);
-              const double touch = radii[i] + radii[j];
-              if (dot(d, d) < touch * touch) {
-                clear = false;
-                break;
-              }
-            }
-          }
-      if (cells < 3 && clear) {  // tiny boxes: check everyone
-        for (std::size_t j = 0; j < i && clear; ++j) {
-          const Vec3 d = sys.box.minimum_image(x - p.pos[j]);
-          if (dot(d, d) < (radii[i] + radii[j]) * (radii[i] + radii[j])) clear = false;
-        }
-      }
-      if (clear) {
-        p.pos[i] = x;
-        grid[(static_cast<std::size_t>(cz) * cells + cy) * cells + cx].push_back(
-            static_cast<std::uint32_t>(i));
-        placed = true;
-      }
-    }
-    if (!placed)
+    if (!place_particle(i, radii, rng, grid, sys))
       throw InputError("protocol.phi_start", "could not place particle " + std::to_string(i) +
                                                  " without overlap at phi " + std::to_string(phi) +
                                                  "; use a lower phi_start");
   }
-  // Insertion order is random in space; store particles along a Morton curve instead so that
-  // the force loop finds a particle's neighbours near it in memory. Particles move little
-  // from here on (affine compression, then relaxation), so one ordering serves the run.
-  const std::vector<std::uint32_t> order = morton_order(p.pos, sys.box, 2 * rmax);
-  std::vector<Vec3> pos(n);
-  std::vector<double> rad(n);
-  for (std::size_t k = 0; k < n; ++k) pos[k] = p.pos[order[k]], rad[k] = radii[order[k]];
-  p.pos.swap(pos);
-  p.radius.swap(rad);
+  store_in_morton_order(radii, sys);
   p.set_masses(s.density);
   sys.anchor_edge = edge;
   sys.anchor_step = 0;
