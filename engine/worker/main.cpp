@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string_view>
 #include <variant>
 #include <vector>
@@ -105,38 +106,45 @@ int run_command(const std::string& job_path, const std::string& out_dir, int thr
   return code(out.status == ResultStatus::yielded ? ExitCode::yielded : ExitCode::ok);
 }
 
-}  // namespace
+// What the command line sets: the global options, then each subcommand and its own.
+struct CommandLine {
+  std::string log_level = "info";
+  std::string job_path, out_dir, run_dir, settings_path;
+  int threads = 1;
+  CLI::App* run = nullptr;
+  CLI::App* validate = nullptr;
+  CLI::App* analyze = nullptr;
+};
 
-int main(int argc, char** argv) {
-  // A spare (worker/spare.hpp) is started before its job and is handed its command line.
-  std::vector<std::string> spare_args;
-  if (argc == 2 && std::string_view(argv[1]) == "--spare") {
-    auto job = jamlab::await_spare_job();
-    if (const int* code = std::get_if<int>(&job)) return *code;
-    spare_args = std::move(std::get<std::vector<std::string>>(job));
-  }
-  CLI::App app{"jamlab-worker: one compress-and-relax run of soft spheres"};
+// Binds the options to `cl`, which must outlive the parse.
+void define_command_line(CLI::App& app, CommandLine& cl) {
   app.set_version_flag("--version",
                        std::string(jamlab::kVersion) + " (" + jamlab::kGitCommit + ")");
   app.require_subcommand(1);
-  std::string log_level = "info";
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
+  app.add_option("--log-level", cl.log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
 
-  std::string job_path, out_dir, run_dir, settings_path;
-  auto* run = app.add_subcommand("run", "run JOB.json, writing results into --out DIR");
-  run->add_option("job", job_path, "job file (JSON)")->required()->check(CLI::ExistingFile);
-  run->add_option("--out", out_dir, "output directory")->required();
-  int threads = 1;
-  run->add_option("--threads", threads, "OpenMP threads (results are bit-identical per count)")
+  cl.run = app.add_subcommand("run", "run JOB.json, writing results into --out DIR");
+  cl.run->add_option("job", cl.job_path, "job file (JSON)")->required()->check(CLI::ExistingFile);
+  cl.run->add_option("--out", cl.out_dir, "output directory")->required();
+  cl.run
+      ->add_option("--threads", cl.threads, "OpenMP threads (results are bit-identical per count)")
       ->check(CLI::Range(1, 1024));
-  auto* validate = app.add_subcommand("validate", "check a job file without running it");
-  validate->add_option("job", job_path, "job file (JSON)")->required()->check(CLI::ExistingFile);
-  auto* analyze = app.add_subcommand("analyze", "recompute the measurements of a finished run");
-  analyze->add_option("dir", run_dir, "run directory with final.extxyz and contacts.csv")
+  cl.validate = app.add_subcommand("validate", "check a job file without running it");
+  cl.validate->add_option("job", cl.job_path, "job file (JSON)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cl.analyze = app.add_subcommand("analyze", "recompute the measurements of a finished run");
+  cl.analyze->add_option("dir", cl.run_dir, "run directory with final.extxyz and contacts.csv")
       ->required()
       ->check(CLI::ExistingDirectory);
-  analyze->add_option("--settings", settings_path, "measurement settings (JSON object)");
+  cl.analyze->add_option("--settings", cl.settings_path, "measurement settings (JSON object)");
+}
+
+// Parses argv, or a spare's command line when it was handed one. nullopt on success, else
+// the code to exit with (0 after --help or --version).
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv,
+                                      std::vector<std::string> spare_args) {
   try {
     if (spare_args.empty()) {
       app.parse(argc, argv);
@@ -148,20 +156,31 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : jamlab::contract::code(ExitCode::bad_input);
   }
+  return std::nullopt;
+}
+
+void start_logging(const std::string& log_level) {
   auto logger = spdlog::stderr_color_mt("jamlab");
   spdlog::set_default_logger(logger);
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+}
+
+// Checks a job as run would read it, and prints it resolved (defaults filled in).
+int validate_command(const std::string& job_path) {
+  const jamlab::JobSpec job = jamlab::read_job_file(job_path);
+  jamlab::measure::parse_measure_settings(job.measure);
+  jamlab::check_start(job);  // the start file, read and checked as run would
+  std::cout << job.resolved().dump(2) << "\n";
+  return jamlab::contract::code(ExitCode::ok);
+}
+
+// Runs the chosen subcommand; what escapes it becomes the contract's exit code.
+int run_subcommand(const CommandLine& cl) {
   try {
-    if (*run) return run_command(job_path, out_dir, threads);
-    if (*validate) {
-      const jamlab::JobSpec job = jamlab::read_job_file(job_path);
-      jamlab::measure::parse_measure_settings(job.measure);
-      jamlab::check_start(job);  // the start file, read and checked as run would
-      std::cout << job.resolved().dump(2) << "\n";
-      return jamlab::contract::code(ExitCode::ok);
-    }
-    if (*analyze) return jamlab::measure::run_analyze(run_dir, settings_path, std::cout);
+    if (*cl.run) return run_command(cl.job_path, cl.out_dir, cl.threads);
+    if (*cl.validate) return validate_command(cl.job_path);
+    if (*cl.analyze) return jamlab::measure::run_analyze(cl.run_dir, cl.settings_path, std::cout);
   } catch (const jamlab::InputError& e) {
     spdlog::error("bad input: {}", e.what());
     return jamlab::contract::code(ExitCode::bad_input);
@@ -173,4 +192,23 @@ int main(int argc, char** argv) {
     return jamlab::contract::code(ExitCode::internal);
   }
   return jamlab::contract::code(ExitCode::ok);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // A spare (worker/spare.hpp) is started before its job and is handed its command line.
+  std::vector<std::string> spare_args;
+  if (argc == 2 && std::string_view(argv[1]) == "--spare") {
+    auto job = jamlab::await_spare_job();
+    if (const int* code = std::get_if<int>(&job)) return *code;
+    spare_args = std::move(std::get<std::vector<std::string>>(job));
+  }
+  CLI::App app{"jamlab-worker: one compress-and-relax run of soft spheres"};
+  CommandLine cl;
+  define_command_line(app, cl);
+  if (const std::optional<int> code = parse_command_line(app, argc, argv, std::move(spare_args)))
+    return *code;
+  start_logging(cl.log_level);
+  return run_subcommand(cl);
 }
