@@ -11,11 +11,20 @@ namespace {
 nlohmann::json finite_or_null(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
 }
-}  // namespace
 
-nlohmann::json result_json(const JobSpec& job, const RunOutcome& out,
-                           const nlohmann::json& measurements) {
-  nlohmann::json r;
+// The compression rate in every unit (docs/rate-unit.md), at the target box edge: a
+// constant edge speed has a strain rate that grows as the box shrinks, and the reverse.
+// rate_dimensionless, gamma t_ref / (2R), compares rates across materials.
+void put_rate(nlohmann::json& r, const JobSpec& job, const RunOutcome& out) {
+  r["rate_unit"] = rate_unit_name(job.protocol.rate_unit);
+  r["rate_edge_speed"] = out.rate.edge_speed;
+  r["rate_strain_rate"] = out.rate.strain_rate;
+  r["rate_dimensionless"] = out.rate.dimensionless;
+}
+
+// What every result holds, an unstable run's included: the job, how the run went, what it
+// cost, and the checkpoints it left.
+void put_run_record(nlohmann::json& r, const JobSpec& job, const RunOutcome& out) {
   r["job"] = job.resolved();
   r["status"] = contract::name(out.status);
   r["message"] = out.message;
@@ -28,13 +37,7 @@ nlohmann::json result_json(const JobSpec& job, const RunOutcome& out,
   r["relax_steps"] = out.relax_steps;
   r["dt"] = out.dt;
   r["t_ref"] = out.t_ref;
-  // The compression rate in every unit (docs/rate-unit.md), at the target box edge: a
-  // constant edge speed has a strain rate that grows as the box shrinks, and the reverse.
-  // rate_dimensionless, gamma t_ref / (2R), compares rates across materials.
-  r["rate_unit"] = rate_unit_name(job.protocol.rate_unit);
-  r["rate_edge_speed"] = out.rate.edge_speed;
-  r["rate_strain_rate"] = out.rate.strain_rate;
-  r["rate_dimensionless"] = out.rate.dimensionless;
+  put_rate(r, job, out);
   r["time"] = out.time;
   r["wall_time"] = out.wall_time;
   r["particle_steps_per_second"] =
@@ -45,12 +48,10 @@ nlohmann::json result_json(const JobSpec& job, const RunOutcome& out,
   r["checkpoints"] = nlohmann::json::array();
   for (const CheckpointInfo& c : out.checkpoints)
     r["checkpoints"].push_back({{"phi", c.phi}, {"step", c.step}, {"path", c.path}});
-  if (out.status == contract::ResultStatus::unstable) {
-    r["unstable_step"] = out.unstable_step;
-    r["unstable_cause"] = contract::name(out.unstable_cause);
-    return r;  // nothing from a blown-up run is reported as a result
-  }
-  const double volume = out.edge * out.edge * out.edge;
+}
+
+// The state the run ended in, as the engine saw it.
+void put_final_state(nlohmann::json& r, const RunOutcome& out) {
   r["phi"] = out.phi;
   r["box"] = out.edge;
   r["pressure_spread"] = finite_or_null(out.pressure_spread);
@@ -64,10 +65,11 @@ nlohmann::json result_json(const JobSpec& job, const RunOutcome& out,
                    {"contacts", out.rigidity.contacts},
                    {"needed", out.rigidity.needed},
                    {"rigid", out.rigidity.rigid()}};
-  (void)volume;
-  // Scalars the orchestrator stores as columns, taken from the measurements so that the two
-  // can never disagree.
-  const nlohmann::json& m = measurements;
+}
+
+// Scalars the orchestrator stores as columns, taken from the measurements so that the two
+// can never disagree.
+void put_measured_scalars(nlohmann::json& r, const nlohmann::json& m) {
   r["pressure"] = m.at("stress").at("pressure");
   r["stress"] = m.at("stress").at("tensor");
   r["kinetic_pressure"] = m.at("stress").contains("kinetic_pressure")
@@ -77,6 +79,21 @@ nlohmann::json result_json(const JobSpec& job, const RunOutcome& out,
   r["floater_fraction"] = m.at("coordination").at("floater_fraction");
   r["contacts"] = m.at("coordination").at("contacts");
   r["measurements"] = m;
+}
+
+}  // namespace
+
+nlohmann::json result_json(const JobSpec& job, const RunOutcome& out,
+                           const nlohmann::json& measurements) {
+  nlohmann::json r;
+  put_run_record(r, job, out);
+  if (out.status == contract::ResultStatus::unstable) {
+    r["unstable_step"] = out.unstable_step;
+    r["unstable_cause"] = contract::name(out.unstable_cause);
+    return r;  // nothing from a blown-up run is reported as a result
+  }
+  put_final_state(r, out);
+  put_measured_scalars(r, measurements);
   return r;
 }
 
