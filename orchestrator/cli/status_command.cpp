@@ -9,6 +9,7 @@
 #include "exec/local_executor.hpp"
 #include "sched/progress.hpp"
 #include "sched/scheduler.hpp"
+#include "store/status_queries.hpp"
 #include "util/clock.hpp"
 
 namespace jamlab::orch {
@@ -18,126 +19,85 @@ namespace {
 void print_stages(Db& d, std::int64_t sid) {
   std::cout << fmt::format("  {:<20} {:<10} {:<9} {:>7} {:>7} {:>7} {:>7}\n", "stage", "kind",
                            "status", "pending", "running", "done", "failed");
-  Statement st(d,
-               "SELECT st.name, st.kind, st.status, SUM(j.state='pending'), SUM(j.state='running'),"
-               " SUM(j.state='done'), SUM(j.state='failed') FROM stages st LEFT JOIN job_uses u"
-               " ON u.stage_id=st.id LEFT JOIN jobs j ON j.id=u.job_id WHERE st.study_id=?"
-               " GROUP BY st.id ORDER BY st.idx");
-  st.bind(1, sid);
-  while (st.step())
-    std::cout << fmt::format("  {:<20} {:<10} {:<9} {:>7} {:>7} {:>7} {:>7}\n", st.text(0),
-                             st.text(1), st.text(2), st.opt_int64(3).value_or(0),
-                             st.opt_int64(4).value_or(0), st.opt_int64(5).value_or(0),
-                             st.opt_int64(6).value_or(0));
+  for (const StageJobCounts& st : stage_job_counts(d, sid))
+    std::cout << fmt::format("  {:<20} {:<10} {:<9} {:>7} {:>7} {:>7} {:>7}\n", st.name, st.kind,
+                             st.status, st.pending, st.running, st.done, st.failed);
+}
+
+// The bracket, its width and probes, phi_c once found, and what went wrong on the way.
+void print_bracket(const BisectionSummary& b) {
+  std::cout << fmt::format("    {:<40} {:<10} [{:.6f}, {:.6f}] width {:.2g}  {}/{} probes{}{}{}\n",
+                           b.label, b.status, b.lo, b.hi, b.hi - b.lo, b.probes, b.max_probes,
+                           b.phi_c ? fmt::format("  phi_c {:.6f}", *b.phi_c) : "",
+                           b.anomalies ? fmt::format("  ANOMALIES {}", b.anomalies) : "",
+                           b.message ? "  (" + *b.message + ")" : "");
+}
+
+void print_cost(const BisectionSummary& b) {
+  std::cout << fmt::format(
+      "      cost: {} steps ({} compressing), worker wall {:.1f} s, elapsed {:.1f} s, {} "
+      "branched probes{}\n",
+      b.steps, b.compression_steps, b.worker_wall_s, b.elapsed_s, b.branched_probes,
+      b.reused_jobs ? fmt::format(", {} job(s) reused from an earlier version", b.reused_jobs)
+                    : "");
+}
+
+// What makes the bisection's phi_c suspect: packings that contradict it, and results of one
+// history from different worker binaries.
+void print_warnings(const BisectionSummary& b) {
+  if (b.contradictions > 0)
+    std::cout << fmt::format(
+        "      CONTRADICTIONS: {} packing(s) above phi_c relaxed unjammed (left out of the "
+        "fit; events history.contradiction)\n",
+        b.contradictions);
+  if (b.worker_builds > 1)
+    std::cout << fmt::format(
+        "      MIXED BUILDS: its results come from {} different worker binaries "
+        "(attempts.worker_sha)\n",
+        b.worker_builds);
 }
 
 // Each bisection's bracket, with its cost and what is wrong with it.
 void print_bisections(Db& d, std::int64_t sid) {
-  Statement b(d,
-              "SELECT v.label, v.status, v.lo, v.hi, v.probes, v.max_probes, v.phi_c, v.anomalies,"
-              " v.message,"
-              // The cost of the bisection: over every job its stage asked for on this
-              // history (probes, the trunk, replaced branches; not the scaling packings),
-              // the simulated steps (and compression steps), the worker wall times summed,
-              // and the span from the first attempt's start to the last one's end.
-              " (SELECT SUM(r.steps) FROM job_uses u JOIN results r ON r.job_id=u.job_id"
-              "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id),"
-              " (SELECT SUM(r.compression_steps) FROM job_uses u JOIN results r"
-              "  ON r.job_id=u.job_id WHERE u.history_id=v.history_id"
-              "  AND u.stage_id=hs.stage_id),"
-              " (SELECT SUM(r.wall_time) FROM job_uses u JOIN results r ON r.job_id=u.job_id"
-              "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id),"
-              // Attempts since this version was created: a job reused from an earlier version
-              // ran then, and its time is that version's.
-              " (SELECT (julianday(MAX(a.ended_at)) - julianday(MIN(a.started_at))) * 86400.0"
-              "  FROM job_uses u JOIN attempts a ON a.job_id=u.job_id"
-              "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id"
-              "  AND a.started_at >= s.created_at),"
-              " (SELECT COUNT(*) FROM job_uses u JOIN jobs j ON j.id=u.job_id"
-              "  WHERE u.history_id=v.history_id AND u.stage_id=hs.stage_id"
-              "  AND json_extract(j.spec, '$.protocol.start.kind')='checkpoint'),"
-              " (SELECT COUNT(*) FROM job_uses u JOIN results r ON r.job_id=u.job_id"
-              "  JOIN attempts a ON a.id=r.attempt_id WHERE u.history_id=v.history_id"
-              "  AND u.stage_id=hs.stage_id AND a.started_at < s.created_at),"
-              // Results of one history that came from different worker binaries.
-              " (SELECT COUNT(DISTINCT a.worker_sha) FROM job_uses u JOIN results r"
-              "  ON r.job_id=u.job_id JOIN attempts a ON a.id=r.attempt_id"
-              "  WHERE u.history_id=v.history_id),"
-              " (SELECT COUNT(*) FROM events e WHERE e.kind='history.contradiction'"
-              "  AND json_extract(e.detail, '$.history')=v.history_id)"
-              " FROM v_phi_c v JOIN studies s ON s.name=v.study AND s.version=v.version"
-              " JOIN histories hs ON hs.id=v.history_id"
-              " WHERE s.id=? ORDER BY v.history_id");
-  b.bind(1, sid);
-  bool header = false;
-  while (b.step()) {
-    if (!header) std::cout << "  bisections:\n", header = true;
-    auto phi_c = b.opt_real(6);
-    std::cout << fmt::format(
-        "    {:<40} {:<10} [{:.6f}, {:.6f}] width {:.2g}  {}/{} probes{}{}{}\n", b.text(0),
-        b.text(1), b.real(2), b.real(3), b.real(3) - b.real(2), b.int64(4), b.int64(5),
-        phi_c ? fmt::format("  phi_c {:.6f}", *phi_c) : "",
-        b.int64(7) ? fmt::format("  ANOMALIES {}", b.int64(7)) : "",
-        b.is_null(8) ? "" : "  (" + b.text(8) + ")");
-    std::cout << fmt::format(
-        "      cost: {} steps ({} compressing), worker wall {:.1f} s, elapsed {:.1f} s, {} "
-        "branched probes{}\n",
-        b.opt_int64(9).value_or(0), b.opt_int64(10).value_or(0), b.opt_real(11).value_or(0.0),
-        b.opt_real(12).value_or(0.0), b.opt_int64(13).value_or(0),
-        b.int64(14) ? fmt::format(", {} job(s) reused from an earlier version", b.int64(14)) : "");
-    if (b.int64(16) > 0)
-      std::cout << fmt::format(
-          "      CONTRADICTIONS: {} packing(s) above phi_c relaxed unjammed (left out of the "
-          "fit; events history.contradiction)\n",
-          b.int64(16));
-    if (b.int64(15) > 1)
-      std::cout << fmt::format(
-          "      MIXED BUILDS: its results come from {} different worker binaries "
-          "(attempts.worker_sha)\n",
-          b.int64(15));
+  const std::vector<BisectionSummary> bisections = bisection_summaries(d, sid);
+  if (!bisections.empty()) std::cout << "  bisections:\n";
+  for (const BisectionSummary& b : bisections) {
+    print_bracket(b);
+    print_cost(b);
+    print_warnings(b);
   }
 }
 
 // The running orchestrator, if any; returns its slots (1 when none runs).
 int print_session(Db& d) {
-  Statement sess(d,
-                 "SELECT pid, host, heartbeat_at, slots FROM sessions WHERE ended_at IS NULL"
-                 " ORDER BY id DESC LIMIT 1");
-  int slots = 1;
-  if (sess.step()) {
-    slots = static_cast<int>(sess.int64(3));
-    const std::int64_t pid = sess.int64(0);
-    const std::string host = sess.text(1);
-    const double age = now_seconds() - parse_iso(sess.text(2));
-    // The scheduler's own test of a live session (Scheduler::session_alive): on this host the
-    // pid must still be a jamlab; elsewhere the heartbeat (every 5 s) must be recent.
-    const bool here = host == host_name();
-    const bool alive = here ? process_alive(pid, "jamlab") : age < kStaleSessionS;
-    std::string state = "";
-    if (!alive)
-      state = here ? fmt::format(": DEAD, pid {} is gone and its session was never closed", pid)
-                   : fmt::format(": STALE, no heartbeat for over {:.0f} s", kStaleSessionS);
-    std::cout << fmt::format("orchestrator: pid {} on {}, heartbeat {} ago ({} slots){}\n", pid,
-                             host, format_duration(age), slots, state);
-    if (!alive)
-      std::cout << "  jobs shown as running are not running; the next `jamlab run` on this "
-                   "database resolves them and continues\n";
-  } else {
+  const std::optional<OpenSession> sess = latest_open_session(d);
+  if (!sess) {
     std::cout << "orchestrator: none running\n";
+    return 1;
   }
-  return slots;
+  const double age = now_seconds() - parse_iso(sess->heartbeat_at);
+  // The scheduler's own test of a live session (Scheduler::session_alive): on this host the
+  // pid must still be a jamlab; elsewhere the heartbeat (every 5 s) must be recent.
+  const bool here = sess->host == host_name();
+  const bool alive = here ? process_alive(sess->pid, "jamlab") : age < kStaleSessionS;
+  std::string state = "";
+  if (!alive)
+    state = here ? fmt::format(": DEAD, pid {} is gone and its session was never closed", sess->pid)
+                 : fmt::format(": STALE, no heartbeat for over {:.0f} s", kStaleSessionS);
+  std::cout << fmt::format("orchestrator: pid {} on {}, heartbeat {} ago ({} slots){}\n", sess->pid,
+                           sess->host, format_duration(age), sess->slots, state);
+  if (!alive)
+    std::cout << "  jobs shown as running are not running; the next `jamlab run` on this "
+                 "database resolves them and continues\n";
+  return sess->slots;
 }
 
 void print_eta(Db& d, int slots) {
-  Statement eta(d,
-                "SELECT AVG((julianday(ended_at)-julianday(started_at))*86400.0),"
-                " (SELECT COUNT(*) FROM jobs WHERE state IN ('pending','running')) FROM attempts"
-                " WHERE state='succeeded'");
-  eta.step();
-  if (auto avg = eta.opt_real(0))
+  const QueueEstimate eta = queue_estimate(d);
+  if (auto avg = eta.mean_attempt_s)
     std::cout << fmt::format(
-        "ETA for the {} queued jobs: {} (mean job {}; bisections add more)\n", eta.int64(1),
-        format_duration(*avg * std::ceil(eta.int64(1) / double(slots))), format_duration(*avg));
+        "ETA for the {} queued jobs: {} (mean job {}; bisections add more)\n", eta.queued,
+        format_duration(*avg * std::ceil(eta.queued / double(slots))), format_duration(*avg));
 }
 
 }  // namespace
@@ -146,16 +106,14 @@ int status_command(const std::filesystem::path& file) {
   std::unique_ptr<Db> db = open_existing_or_log(file);
   if (!db) return kExitError;
   Db& d = *db;
-  Statement studies(d, "SELECT id, name, version, created_at FROM studies ORDER BY id");
-  while (studies.step()) {
-    std::int64_t sid = studies.int64(0);
-    std::cout << fmt::format("study {} (version {}, created {})\n", studies.text(1),
-                             studies.int64(2), studies.text(3));
-    print_stages(d, sid);
-    print_bisections(d, sid);
+  for (const StudySummary& study : list_studies(d)) {
+    std::cout << fmt::format("study {} (version {}, created {})\n", study.name, study.version,
+                             study.created_at);
+    print_stages(d, study.id);
+    print_bisections(d, study.id);
   }
-  Statement fails(d, "SELECT failure_reason, COUNT(*) FROM jobs WHERE state='failed' GROUP BY 1");
-  while (fails.step()) std::cout << fmt::format("failed: {} x {}\n", fails.int64(1), fails.text(0));
+  for (const FailureCount& f : failure_counts(d))
+    std::cout << fmt::format("failed: {} x {}\n", f.jobs, f.reason);
   print_eta(d, print_session(d));
   return kExitOk;
 }
