@@ -6,6 +6,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/open_database.hpp"
+#include "store/table_export.hpp"
 
 namespace jamlab::orch {
 namespace {
@@ -17,23 +18,59 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
+// False, after saying which names would do, when the database has no such table or view.
+bool known_table(Db& db, const std::string& table) {
+  if (has_table(db, table)) return true;
+  std::string have;
+  for (const std::string& name : table_names(db)) have += (have.empty() ? "" : ", ") + name;
+  spdlog::error("--table: '{}': no such table or view (have: {})", table, have);
+  return false;
+}
+
+nlohmann::ordered_json json_value(const TableCell& c) {
+  switch (c.kind) {
+    case TableCell::Kind::null:
+      return nullptr;
+    case TableCell::Kind::integer:
+      return c.integer;
+    case TableCell::Kind::real:
+      return c.real;
+    default:
+      return c.text;
+  }
+}
+
+// An array of objects, one a row, keyed by column name.
+void write_json(TableScan& scan, std::ostream& os) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  while (scan.next()) {
+    nlohmann::ordered_json row = nlohmann::ordered_json::object();
+    for (std::size_t i = 0; i < scan.columns().size(); ++i)
+      row[scan.columns()[i]] = json_value(scan.row()[i]);
+    rows.push_back(std::move(row));
+  }
+  os << rows.dump(2) << "\n";
+}
+
+// A header line of column names, then one line a row; NULL is an empty field.
+void write_csv(TableScan& scan, std::ostream& os) {
+  for (std::size_t i = 0; i < scan.columns().size(); ++i)
+    os << (i ? "," : "") << csv_field(scan.columns()[i]);
+  os << "\n";
+  while (scan.next()) {
+    for (std::size_t i = 0; i < scan.row().size(); ++i)
+      os << (i ? "," : "") << csv_field(scan.row()[i].text);
+    os << "\n";
+  }
+}
+
 }  // namespace
 
 int export_command(const std::filesystem::path& db_file, const std::string& table,
                    const std::string& format, const std::filesystem::path& out) {
   std::unique_ptr<Db> db = open_existing_or_log(db_file);
   if (!db) return kExitError;
-  // The name goes into SQL text, so it must be one the database itself lists.
-  Statement known(*db, "SELECT name FROM sqlite_master WHERE type IN ('table', 'view') AND name=?");
-  known.bind(1, table);
-  if (!known.step()) {
-    Statement all(*db,
-                  "SELECT group_concat(name, ', ') FROM (SELECT name FROM sqlite_master WHERE type"
-                  " IN ('table', 'view') AND name NOT LIKE 'sqlite_%' ORDER BY name)");
-    all.step();
-    spdlog::error("--table: '{}': no such table or view (have: {})", table, all.text(0));
-    return kExitError;
-  }
+  if (!known_table(*db, table)) return kExitError;
   std::ofstream file;
   if (!out.empty()) {
     file.open(out, std::ios::binary | std::ios::trunc);
@@ -43,42 +80,11 @@ int export_command(const std::filesystem::path& db_file, const std::string& tabl
     }
   }
   std::ostream& os = out.empty() ? std::cout : file;
-  Statement q(*db, "SELECT * FROM \"" + table + "\"");
-  if (format == "json") {
-    nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-    while (q.step()) {
-      nlohmann::ordered_json row = nlohmann::ordered_json::object();
-      for (int i = 0; i < q.columns(); ++i) {
-        const std::string name = q.column_name(i);
-        switch (q.type(i)) {
-          case SQLITE_NULL:
-            row[name] = nullptr;
-            break;
-          case SQLITE_INTEGER:
-            row[name] = q.int64(i);
-            break;
-          case SQLITE_FLOAT:
-            row[name] = q.real(i);
-            break;
-          default:
-            row[name] = q.text(i);
-        }
-      }
-      rows.push_back(std::move(row));
-    }
-    os << rows.dump(2) << "\n";
-  } else {
-    for (int i = 0; i < q.columns(); ++i) os << (i ? "," : "") << csv_field(q.column_name(i));
-    os << "\n";
-    while (q.step()) {
-      for (int i = 0; i < q.columns(); ++i) {
-        std::string v;
-        if (!q.is_null(i)) v = q.text(i);
-        os << (i ? "," : "") << csv_field(v);
-      }
-      os << "\n";
-    }
-  }
+  TableScan scan(*db, table);
+  if (format == "json")
+    write_json(scan, os);
+  else
+    write_csv(scan, os);
   os.flush();
   if (!os) {
     spdlog::error("--out: {}: write failed", out.empty() ? "stdout" : out.string());
