@@ -9,7 +9,6 @@
 
 #include "study/job_builder.hpp"
 #include "util/canonical_json.hpp"
-#include "util/clock.hpp"
 #include "util/json_path.hpp"
 
 namespace jamlab::orch {
@@ -22,47 +21,9 @@ BisectionController::BisectionController(const StudyContext& ctx, const Stage& s
 
 std::vector<BisectionController::Row> BisectionController::load(Store& store, std::int64_t stage_id,
                                                                 bool running_only) {
-  std::vector<Row> rows;
-  Statement q(store.db(),
-              "SELECT b.id, b.history_id, b.lo, b.hi, b.probes, b.round, b.status, b.phi_c,"
-              " b.anomalies, b.message, h.spec, h.label FROM bisections b"
-              " JOIN histories h ON h.id=b.history_id WHERE h.stage_id=?"
-              " AND (? = 0 OR b.status='running') ORDER BY b.id");
-  q.bind(1, stage_id).bind(2, running_only ? 1 : 0);
-  while (q.step()) {
-    Row r;
-    r.id = q.int64(0);
-    r.history_id = q.int64(1);
-    r.state.lo = q.real(2);
-    r.state.hi = q.real(3);
-    r.state.probes = static_cast<int>(q.int64(4));
-    r.state.round = static_cast<int>(q.int64(5));
-    r.state.status = q.text(6);
-    r.state.phi_c = q.opt_real(7);
-    r.state.anomalies = static_cast<int>(q.int64(8));
-    r.state.message = q.opt_text(9).value_or("");
-    r.history_spec = orch::probe_history(stage_, nlohmann::json::parse(q.text(10)));
-    r.label = q.text(11);
-    rows.push_back(std::move(r));
-  }
+  std::vector<Row> rows = store.bisection_store().of_stage(stage_id, running_only);
+  for (auto& r : rows) r.history_spec = orch::probe_history(stage_, std::move(r.history_spec));
   return rows;
-}
-
-void BisectionController::save(Store& store, const Row& r) {
-  Statement(store.db(),
-            "UPDATE bisections SET lo=?, hi=?, probes=?, round=?, status=?, phi_c=?, anomalies=?,"
-            " message=?, updated_at=? WHERE id=?")
-      .bind(1, r.state.lo)
-      .bind(2, r.state.hi)
-      .bind(3, r.state.probes)
-      .bind(4, r.state.round)
-      .bind(5, r.state.status)
-      .bind(6, r.state.phi_c)
-      .bind(7, r.state.anomalies)
-      .bind(8, r.state.message.empty() ? std::optional<std::string>() : r.state.message)
-      .bind(9, now_iso())
-      .bind(10, r.id)
-      .run();
 }
 
 std::vector<double> branch_marks(double lo, double hi) {
@@ -96,14 +57,11 @@ nlohmann::json BisectionController::probe_spec(Store& store, const Row& row, dou
   if (!stage_.bisection.branching) return job_at_phi(row.history_spec, phi);
   if (round_phi(phi) == round_phi(params_.hi)) return trunk_spec(row);
   nlohmann::json scratch = job_at_phi(row.history_spec, phi);
-  Statement q(store.db(),
-              "SELECT j.id, j.state, r.raw, a.work_dir FROM jobs j LEFT JOIN results r"
-              " ON r.job_id=j.id LEFT JOIN attempts a ON a.id=r.attempt_id WHERE j.hash=?");
-  q.bind(1, canonical_hash(trunk_spec(row)));
-  if (!q.step() || q.text(1) != "done" || q.is_null(2) || q.is_null(3)) return scratch;
-  std::int64_t trunk_job = q.int64(0);
-  nlohmann::json raw = nlohmann::json::parse(q.text(2), nullptr, false);
-  std::filesystem::path dir = q.text(3);
+  auto trunk = store.bisection_store().job_output(canonical_hash(trunk_spec(row)));
+  if (!trunk || trunk->state != "done" || !trunk->raw || !trunk->work_dir) return scratch;
+  std::int64_t trunk_job = trunk->job;
+  nlohmann::json raw = nlohmann::json::parse(*trunk->raw, nullptr, false);
+  std::filesystem::path dir = *trunk->work_dir;
   if (!raw.is_object() || !raw.contains("checkpoints") || !raw["checkpoints"].is_array())
     return scratch;
   // The checkpoint with the largest phi below the target (its phi is the state's actual phi,
@@ -151,14 +109,7 @@ void BisectionController::add_round(Store& store, const Row& row, std::int64_t s
     if (!branch.is_null())
       store.event("bisection.branch", branch,
                   {.study = ctx_.study_id, .job = job.id, .bisection = row.id});
-    Statement(store.db(),
-              "INSERT OR IGNORE INTO bisection_probes(bisection_id, round, phi, job_id)"
-              " VALUES (?, ?, ?, ?)")
-        .bind(1, row.id)
-        .bind(2, round)
-        .bind(3, phi)
-        .bind(4, job.id)
-        .run();
+    store.probe_store().add(row.id, round, phi, job.id);
   }
 }
 
@@ -166,27 +117,10 @@ void BisectionController::start(Store& store, std::int64_t stage_id) {
   for (const auto& combo : stage_.combinations) {
     HistorySpec h = make_history(*ctx_.study, combo);
     std::int64_t hid = store.ensure_history(stage_id, h);
-    Statement exists(store.db(), "SELECT 1 FROM bisections WHERE history_id=?");
-    exists.bind(1, hid);
-    if (exists.step()) continue;
+    if (store.bisection_store().exists(hid)) continue;
     RoundOutcome out = start_bisection(params_);
-    Statement(store.db(),
-              "INSERT INTO bisections(history_id, lo, hi, tolerance, max_probes, probes, round,"
-              " status, phi_c, message, updated_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
-        .bind(1, hid)
-        .bind(2, out.state.lo)
-        .bind(3, out.state.hi)
-        .bind(4, params_.tolerance)
-        .bind(5, params_.max_probes)
-        .bind(6, out.state.probes)
-        .bind(7, out.state.round)
-        .bind(8, out.state.status)
-        .bind(9, out.state.phi_c)
-        .bind(10, out.state.message.empty() ? std::optional<std::string>() : out.state.message)
-        .bind(11, now_iso())
-        .run();
     Row row;
-    row.id = store.db().last_insert_id();
+    row.id = store.bisection_store().create(hid, out.state, params_);
     row.history_id = hid;
     row.state = out.state;
     row.history_spec = orch::probe_history(stage_, h.spec);
@@ -208,7 +142,7 @@ void BisectionController::start(Store& store, std::int64_t stage_id) {
 bool BisectionController::replace_failed_branches(Store& store, const Row& row,
                                                   std::int64_t stage_id,
                                                   const std::vector<ProbeRow>& probes) {
-  ProbeStore ps(store.db());
+  ProbeStore ps = store.probe_store();
   bool replaced = false;
   for (const auto& p : probes) {
     if (p.round != row.state.round || p.job_state != "failed") continue;
@@ -228,7 +162,7 @@ bool BisectionController::replace_failed_branches(Store& store, const Row& row,
 
 bool BisectionController::read_round(Store& store, const Row& row, std::vector<ProbeRow>& probes,
                                      std::vector<Probe>& round, std::vector<Probe>& earlier) {
-  ProbeStore ps(store.db());
+  ProbeStore ps = store.probe_store();
   for (auto& p : probes) {
     if (p.round > row.state.round) continue;
     const bool current = p.round == row.state.round;
@@ -277,7 +211,7 @@ bool BisectionController::advance(Store& store, Row& row, std::int64_t stage_id)
     std::string st = store.job_state_by_hash(canonical_hash(trunk_spec(row)));
     if (st == "pending" || st == "running") return false;
   }
-  std::vector<ProbeRow> probes = ProbeStore(store.db()).probes(row.id);
+  std::vector<ProbeRow> probes = store.probe_store().probes(row.id);
   // A branched probe that failed (its checkpoint vanished before it ran, or it crashed) is
   // replaced by the same phi compressed from scratch: a missing trunk never fails the study.
   if (replace_failed_branches(store, row, stage_id, probes))
@@ -287,10 +221,10 @@ bool BisectionController::advance(Store& store, Row& row, std::int64_t stage_id)
   const int applied_round = row.state.round;
   RoundOutcome out = apply_round(params_, row.state, round, earlier);
   for (auto i : out.anomalous)
-    ProbeStore(store.db()).mark_anomaly(row.id, applied_round, round[i].phi);
+    store.probe_store().mark_anomaly(row.id, applied_round, round[i].phi);
   const int new_anomalies = out.state.anomalies - row.state.anomalies;
   row.state = out.state;
-  save(store, row);
+  store.bisection_store().save(row.id, row.state);
   report_round(store, row, applied_round, new_anomalies);
   add_round(store, row, stage_id, row.state.round, out.next_round);
   return row.state.status == "running";

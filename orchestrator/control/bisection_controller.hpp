@@ -1,6 +1,7 @@
 #pragma once
 #include "control/stage_controller.hpp"
 #include "logic/bisection.hpp"
+#include "store/bisection_store.hpp"
 #include "store/probe_store.hpp"
 
 namespace jamlab::orch {
@@ -20,12 +21,8 @@ class BisectionController : public StageController {
   int expected_more_jobs(Store& store) override;
 
  private:
-  struct Row {
-    std::int64_t id = 0, history_id = 0;
-    BisectionState state;
-    nlohmann::json history_spec;
-    std::string label;
-  };
+  // history_spec is the probes' history (probe_history), not the stored one.
+  using Row = BisectionRow;
   void start(Store& store, std::int64_t stage_id);
   // Applies the current round if it is complete; true when a round was applied and the
   // bisection still runs (the next round may already be complete: shared jobs).
@@ -39,7 +36,6 @@ class BisectionController : public StageController {
   void report_round(Store& store, const Row& row, int applied_round, int new_anomalies);
   void add_round(Store& store, const Row& row, std::int64_t stage_id, int round,
                  const std::vector<double>& phis);
-  void save(Store& store, const Row& row);
   // Branching (study field "branching", on by default): the trunk is the job at hi that
   // writes checkpoints at kBranchMarks phis in [lo, hi); probe_spec turns a phi into the
   // trunk itself, a job starting from the trunk's checkpoint just below phi, or (no trunk

@@ -173,7 +173,7 @@ void update_ensemble(AnalysisStore& as, const Stage& stage, std::int64_t stage_i
 }  // namespace
 
 void EnsembleAnalysis::reconcile(Store& store) {
-  AnalysisStore as(store.db());
+  AnalysisStore as = store.analysis_store();
   for (std::int64_t stage_id : as.bisection_stages(ctx_.study_id)) {
     const Stage* stage = ctx_.study->stage(as.stage_name(stage_id));
     if (!stage) continue;

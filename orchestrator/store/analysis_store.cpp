@@ -2,9 +2,14 @@
 
 #include <cmath>
 
+#include "store/store.hpp"
 #include "util/clock.hpp"
 
 namespace jamlab::orch {
+
+AnalysisStore Store::analysis_store() {
+  return AnalysisStore(db_);
+}
 namespace {
 
 std::optional<double> ok_value(bool ok, double v) {

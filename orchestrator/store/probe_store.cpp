@@ -1,6 +1,12 @@
 #include "store/probe_store.hpp"
 
+#include "store/store.hpp"
+
 namespace jamlab::orch {
+
+ProbeStore Store::probe_store() {
+  return ProbeStore(db_);
+}
 
 std::vector<ProbeRow> ProbeStore::probes(std::int64_t bisection_id) {
   std::vector<ProbeRow> out;
@@ -12,6 +18,17 @@ std::vector<ProbeRow> ProbeStore::probes(std::int64_t bisection_id) {
     out.push_back({q.real(0), q.int64(1), q.opt_int64(2), q.text(3), static_cast<int>(q.int64(4)),
                    q.text(5)});
   return out;
+}
+
+void ProbeStore::add(std::int64_t bisection_id, int round, double phi, std::int64_t job_id) {
+  Statement(db_,
+            "INSERT OR IGNORE INTO bisection_probes(bisection_id, round, phi, job_id)"
+            " VALUES (?, ?, ?, ?)")
+      .bind(1, bisection_id)
+      .bind(2, round)
+      .bind(3, phi)
+      .bind(4, job_id)
+      .run();
 }
 
 void ProbeStore::set_job(std::int64_t bisection_id, int round, double phi, std::int64_t job_id) {

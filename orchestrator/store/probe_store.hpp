@@ -24,6 +24,8 @@ class ProbeStore {
   explicit ProbeStore(Db& db) : db_(db) {}
   // Every probe of the bisection, by round and phi.
   std::vector<ProbeRow> probes(std::int64_t bisection_id);
+  // The job answers the probe at (round, phi); a probe already there keeps its job.
+  void add(std::int64_t bisection_id, int round, double phi, std::int64_t job_id);
   // The probe at (round, phi) is answered by another job from now on.
   void set_job(std::int64_t bisection_id, int round, double phi, std::int64_t job_id);
   void set_jammed(std::int64_t bisection_id, int round, double phi, bool jammed);

@@ -57,10 +57,19 @@ class StudyConflict : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The stores of single concepts, each in its own header (store/probe_store.hpp, ...).
+class ProbeStore;
+class AnalysisStore;
+class BisectionStore;
+
 class Store {
  public:
   explicit Store(Db& db) : db_(db) {}
   Db& db() { return db_; }
+  // The single-concept stores on this database, defined beside each.
+  ProbeStore probe_store();
+  AnalysisStore analysis_store();
+  BisectionStore bisection_store();
   void set_session(std::int64_t id) { session_ = id; }
   std::optional<std::int64_t> session() const { return session_; }
 
