@@ -1,5 +1,6 @@
 #include "control/grid_controller.hpp"
 
+#include "store/stage_jobs.hpp"
 #include "study/job_builder.hpp"
 
 namespace jamlab::orch {
@@ -18,12 +19,7 @@ void GridController::reconcile(Store& store) {
     status = "active";
   }
   if (status != "active") return;
-  Statement open(store.db(),
-                 "SELECT COUNT(*) FROM job_uses u JOIN jobs j ON j.id=u.job_id WHERE u.stage_id=?"
-                 " AND j.state IN ('pending', 'running')");
-  open.bind(1, stage_id);
-  open.step();
-  if (open.int64(0) == 0) store.set_stage_status(stage_id, "done");
+  if (store.stage_jobs().open(stage_id) == 0) store.set_stage_status(stage_id, "done");
 }
 
 }  // namespace jamlab::orch

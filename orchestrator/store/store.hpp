@@ -61,6 +61,8 @@ class StudyConflict : public std::runtime_error {
 class ProbeStore;
 class AnalysisStore;
 class BisectionStore;
+class ScalingStore;
+class StageJobs;
 
 class Store {
  public:
@@ -70,6 +72,8 @@ class Store {
   ProbeStore probe_store();
   AnalysisStore analysis_store();
   BisectionStore bisection_store();
+  ScalingStore scaling_store();
+  StageJobs stage_jobs();
   void set_session(std::int64_t id) { session_ = id; }
   std::optional<std::int64_t> session() const { return session_; }
 
