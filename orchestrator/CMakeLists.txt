@@ -34,6 +34,7 @@ jamlab_orch_layer(store FOLDERS util logic db store
           store/status_queries.cpp store/job_queries.cpp store/job_retry.cpp
           store/cleanup_candidates.cpp store/report_queries.cpp store/table_export.cpp
           store/bisection_store.cpp store/scaling_store.cpp store/stage_jobs.cpp
+          store/attempt_store.cpp store/study_progress.cpp
   LINK jamlab_orch_db jamlab_orch_logic jamlab_contract)
 jamlab_orch_layer(study FOLDERS util logic db store study
   SOURCES study/study_parser.cpp study/slurm_settings.cpp study/job_builder.cpp

@@ -11,13 +11,15 @@
 #include "exec/attempt_verdict.hpp"
 #include "exec/local_executor.hpp"
 #include "sched/build_info.hpp"
+#include "store/attempt_store.hpp"
+#include "store/study_progress.hpp"
 #include "util/clock.hpp"
 #include "util/json_path.hpp"
 
 namespace jamlab::orch {
 
 Scheduler::Scheduler(Db& db, const Study& study, Executor& executor, SchedulerOptions options)
-    : db_(db), store_(db), study_(study), executor_(executor), opt_(std::move(options)) {
+    : store_(db), study_(study), executor_(executor), opt_(std::move(options)) {
   store_.set_worker_sha(opt_.worker_sha);
   if (opt_.host.empty()) opt_.host = host_name();
   if (opt_.pid == 0) opt_.pid = ::getpid();
@@ -38,7 +40,7 @@ bool Scheduler::session_alive(const SessionRow& s) {
 }
 
 void Scheduler::open_session() {
-  Transaction tx(db_);
+  Transaction tx = store_.transaction();
   for (const auto& s : store_.open_sessions()) {
     if (session_alive(s))
       throw DatabaseBusy(fmt::format(
@@ -86,14 +88,7 @@ std::string shown(const std::optional<double>& x, const char* format) {
 }  // namespace
 
 void Scheduler::log_attempt_end(std::int64_t job_id, std::int64_t attempt_id, const Verdict& v) {
-  Statement q(db_,
-              "SELECT j.hash, j.spec, j.attempts, j.state,"
-              " (SELECT h.id || ' ' || h.label FROM job_uses u JOIN histories h"
-              "  ON h.id = u.history_id WHERE u.job_id = j.id ORDER BY u.rowid LIMIT 1)"
-              " FROM jobs j WHERE j.id=?");
-  q.bind(1, job_id);
-  q.step();
-  auto spec = nlohmann::json::parse(q.text(1));
+  JobLine job = store_.attempt_store().job_line(job_id);
   std::string what;
   if (auto r = store_.result(job_id); r && v.job_done)
     what =
@@ -101,21 +96,20 @@ void Scheduler::log_attempt_end(std::int64_t job_id, std::int64_t attempt_id, co
                     shown(r->phi, "{:.6f}"), shown(r->pressure, "{:.4g}"), shown(r->z, "{:.3f}"));
   else
     what = fmt::format("{} ({})", v.reason, v.message);
-  auto target = get_dotted(spec, "protocol.phi");
+  auto target = get_dotted(job.spec, "protocol.phi");
   double took = started_.count(attempt_id) ? now() - started_[attempt_id] : NAN;
   started_.erase(attempt_id);
   auto level = v.job_done ? spdlog::level::info : spdlog::level::warn;
   if (opt_.progress) opt_.progress->clear();
   // The integer id is what `jamlab show` and the tables take; the history says which run.
-  const auto history = q.opt_text(4);
   spdlog::log(level, "job {} ({}) attempt {}, history {}, phi target {}: {} -> {}{}", job_id,
-              q.text(0).substr(0, 12), q.int64(2), history ? *history : "-",
-              target ? target->dump() : "-", what, q.text(3),
+              job.hash.substr(0, 12), job.attempts, job.history ? *job.history : "-",
+              target ? target->dump() : "-", what, job.state,
               std::isfinite(took) ? fmt::format(" [{:.1f} s]", took) : "");
 }
 
 void Scheduler::recover() {
-  Transaction tx(db_);
+  Transaction tx = store_.transaction();
   if (executor_.executes())
     for (const auto& a : store_.running_attempts())
       if (!a.record.external_id.empty() && a.record.executor != executor_.name())
@@ -148,10 +142,7 @@ void Scheduler::recover() {
       c.message = "finished while no orchestrator ran";
       finish_attempt(rec.attempt_id, a.job_id, c, rec.work_dir);
     } else if (adopted) {
-      Statement(db_, "UPDATE attempts SET session_id=? WHERE id=?")
-          .bind(1, store_.session())
-          .bind(2, rec.attempt_id)
-          .run();
+      store_.attempt_store().adopt(rec.attempt_id, store_.session());
       store_.event("attempt.reattached",
                    {{"pid", rec.pid.value_or(0)}, {"external_id", rec.external_id}},
                    {.job = a.job_id, .attempt = rec.attempt_id});
@@ -183,7 +174,7 @@ bool Scheduler::launch_next() {
   std::filesystem::path dir;
   std::optional<std::filesystem::path> resume;
   {
-    Transaction tx(db_);
+    Transaction tx = store_.transaction();
     job = store_.next_pending(ctx_.study_id);
     if (!job) return false;
     // A job branching from a checkpoint that is gone (a trunk's directory cleaned up) would
@@ -240,7 +231,7 @@ bool Scheduler::launch_next() {
     // finds the attempt running without a process and re-queues it the same way.)
     std::string why = e.what();
     try {
-      Transaction tx(db_);
+      Transaction tx = store_.transaction();
       store_.end_attempt(attempt_id, "lost", "launch_failed", why, std::nullopt, std::nullopt);
       store_.job_requeue(job->id, false, "launch failed");
       tx.commit();
@@ -253,7 +244,7 @@ bool Scheduler::launch_next() {
   }
   started_[attempt_id] = now();
   if (info.deferred) return true;  // recorded by flush_launches()
-  Transaction tx(db_);
+  Transaction tx = store_.transaction();
   store_.record_launch(attempt_id, info);
   tx.commit();
   return true;
@@ -262,48 +253,31 @@ bool Scheduler::launch_next() {
 void Scheduler::flush_launches() {
   auto launched = executor_.flush();
   if (launched.empty()) return;
-  Transaction tx(db_);
+  Transaction tx = store_.transaction();
   for (const auto& [attempt_id, info] : launched) store_.record_launch(attempt_id, info);
   tx.commit();
 }
 
 void Scheduler::handle(const Completion& c) {
-  Transaction tx(db_);
-  Statement q(db_, "SELECT job_id, work_dir, state FROM attempts WHERE id=?");
-  q.bind(1, c.attempt_id);
-  if (!q.step() || q.text(2) != "running") return;  // already resolved
-  std::int64_t job_id = q.int64(0);
-  std::filesystem::path dir = q.text(1);
-  finish_attempt(c.attempt_id, job_id, c, dir);
+  Transaction tx = store_.transaction();
+  auto attempt = store_.attempt_store().find(c.attempt_id);
+  if (!attempt || attempt->state != "running") return;  // already resolved
+  finish_attempt(c.attempt_id, attempt->job_id, c, attempt->work_dir);
   reconcile_all();
   tx.commit();
 }
 
 RunSummary Scheduler::summary() {
+  JobTally jobs = store_.study_progress().jobs(ctx_.study_id);
   RunSummary s;
-  Statement q(db_,
-              "SELECT COUNT(*), SUM(j.state='done'), SUM(j.state='failed' AND NOT ("
-              // A failed branched probe that the bisection replaced by a job from scratch.
-              " json_extract(j.spec, '$.protocol.start.kind')='checkpoint' AND EXISTS"
-              " (SELECT 1 FROM job_uses v WHERE v.job_id=j.id AND v.role='probe') AND NOT EXISTS"
-              " (SELECT 1 FROM bisection_probes p WHERE p.job_id=j.id)))"
-              " FROM jobs j WHERE EXISTS"
-              " (SELECT 1 FROM job_uses u JOIN stages s ON s.id=u.stage_id WHERE u.job_id=j.id AND"
-              " s.study_id=?)");
-  q.bind(1, ctx_.study_id);
-  q.step();
-  s.jobs_total = static_cast<int>(q.int64(0));
-  s.jobs_done = static_cast<int>(q.opt_int64(1).value_or(0));
-  s.jobs_failed = static_cast<int>(q.opt_int64(2).value_or(0));
+  s.jobs_total = jobs.total;
+  s.jobs_done = jobs.done;
+  s.jobs_failed = jobs.failed;
   return s;
 }
 
 double Scheduler::eta_seconds() {
-  Statement q(db_,
-              "SELECT AVG((julianday(ended_at) - julianday(started_at)) * 86400.0) FROM attempts"
-              " WHERE state='succeeded'");
-  q.step();
-  auto avg = q.opt_real(0);
+  auto avg = store_.study_progress().mean_attempt_s();
   if (!avg) return NAN;
   auto s = summary();
   int more = 0;
@@ -346,7 +320,7 @@ LaunchRequest Scheduler::launch_request(const PendingJob& job, std::int64_t atte
 
 int Scheduler::plan() {
   // Everything below is rolled back: a dry run shows the first wave and leaves no trace.
-  Transaction tx(db_);
+  Transaction tx = store_.transaction();
   ctx_.study_id = store_.register_study(study_.record(), opt_.allow_new_version);
   for (const auto& s : study_.stages)
     ctx_.stage_ids[s.name] = store_.ensure_stage(ctx_.study_id, s.record());
@@ -364,7 +338,7 @@ int Scheduler::plan() {
 }
 
 void Scheduler::cancel_running(const char* why) {
-  Transaction tx(db_);
+  Transaction tx = store_.transaction();
   for (const auto& a : store_.running_attempts()) {
     executor_.cancel(a.record.attempt_id);
     store_.end_attempt(a.record.attempt_id, "cancelled", "cancelled", why, std::nullopt,
@@ -395,7 +369,7 @@ bool Scheduler::handle_interrupt(bool& yielding, double& yield_asked_at) {
         continue;
       }
       executor_.cancel(a.record.attempt_id);  // cannot checkpoint: stop it as before
-      Transaction tx(db_);
+      Transaction tx = store_.transaction();
       store_.end_attempt(a.record.attempt_id, "cancelled", "cancelled", "interrupted by the user",
                          std::nullopt, std::nullopt);
       store_.job_requeue(a.job_id, false, "cancelled");
@@ -407,7 +381,7 @@ bool Scheduler::handle_interrupt(bool& yielding, double& yield_asked_at) {
         asked);
   }
   if (executor_.running() > 0) return false;
-  Transaction tx(db_);
+  Transaction tx = store_.transaction();
   store_.end_session(*store_.session(), "interrupted");
   tx.commit();
   spdlog::warn("interrupted: every worker has stopped; run the same command to continue");
@@ -418,7 +392,7 @@ RunSummary Scheduler::run() {
   open_session();
   recover();
   {
-    Transaction tx(db_);
+    Transaction tx = store_.transaction();
     reconcile_all();
     tx.commit();
   }
@@ -443,7 +417,7 @@ RunSummary Scheduler::run() {
     if (dirty) report_progress();
     dirty = false;
     if (executor_.running() == 0 && !yielding) {
-      Transaction tx(db_);
+      Transaction tx = store_.transaction();
       reconcile_all();
       bool more = store_.next_pending(ctx_.study_id).has_value();
       if (!more) {
@@ -479,7 +453,7 @@ RunSummary Scheduler::run() {
     if (now() - last_beat > opt_.heartbeat_s) {
       std::vector<std::int64_t> ids;
       for (const auto& a : store_.running_attempts()) ids.push_back(a.record.attempt_id);
-      Transaction tx(db_);
+      Transaction tx = store_.transaction();
       store_.heartbeat(ids);
       tx.commit();
       last_beat = now();

@@ -109,7 +109,6 @@ class Scheduler {
   void log_attempt_end(std::int64_t job_id, std::int64_t attempt_id, const Verdict& v);
   double eta_seconds();
 
-  Db& db_;
   Store store_;
   const Study& study_;
   Executor& executor_;

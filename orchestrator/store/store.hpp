@@ -63,17 +63,23 @@ class AnalysisStore;
 class BisectionStore;
 class ScalingStore;
 class StageJobs;
+class AttemptStore;
+class StudyProgress;
 
 class Store {
  public:
   explicit Store(Db& db) : db_(db) {}
   Db& db() { return db_; }
+  // The unit of atomicity the callers hold (see above).
+  Transaction transaction() { return Transaction(db_); }
   // The single-concept stores on this database, defined beside each.
   ProbeStore probe_store();
   AnalysisStore analysis_store();
   BisectionStore bisection_store();
   ScalingStore scaling_store();
   StageJobs stage_jobs();
+  AttemptStore attempt_store();
+  StudyProgress study_progress();
   void set_session(std::int64_t id) { session_ = id; }
   std::optional<std::int64_t> session() const { return session_; }
 
