@@ -43,11 +43,47 @@ void ScalingController::reconcile(Store& store) {
   if (all_done) store.set_stage_status(stage_id, "done");
 }
 
-void ScalingController::fit(Store& store, std::int64_t stage_id, std::int64_t history_id,
-                            const std::string& label, double phi_c, double bracket_lo) {
+namespace {
+
+// One mode's fit of the points, or why there is none: status ok, failed or too_few_points.
+struct ModeFit {
+  std::string status;
+  ScalingFit fit;
+};
+
+ModeFit fit_mode(const std::vector<ScalingPoint>& pts, bool fixed, double phi_c, double bracket_lo,
+                 int min_points) {
+  ModeFit m;
+  if (static_cast<int>(pts.size()) < min_points) {
+    m.status = "too_few_points";
+    m.fit.message = fmt::format("{} jammed packings, min_points is {}", pts.size(), min_points);
+    return m;
+  }
+  // phi_c cannot lie below a probe that relaxed unjammed: a free optimum there is a
+  // finite-size wobble of the fit.
+  m.fit = fixed ? fit_scaling(pts, phi_c, phi_c) : fit_scaling_above(pts, bracket_lo, phi_c);
+  m.status = m.fit.ok ? "ok" : "failed";
+  return m;
+}
+
+void log_fit(const std::string& label, const char* mode, const ModeFit& m, std::size_t points) {
+  const ScalingFit& f = m.fit;
+  if (m.status == "ok")
+    spdlog::info(
+        "fit {} (phi_c {}): phi_c={:.5f}±{:.1g} Z_c={:.3f}±{:.2g} alpha={:.3f}±{:.2g} "
+        "beta={:.3f}±{:.2g} ({} points)",
+        label, mode, f.phi_c, f.phi_c_se, f.z_c, f.z_c_se, f.alpha, f.alpha_se, f.beta, f.beta_se,
+        points);
+  else
+    spdlog::warn("fit {} (phi_c {}): {}: {}", label, mode, m.status, f.message);
+}
+
+}  // namespace
+
+ScalingController::FitPoints ScalingController::fit_points(Store& store, std::int64_t history_id,
+                                                           const std::string& label, double phi_c) {
   const Stage* bis = ctx_.study->stage(stage_.scaling.bisection);
-  std::vector<ScalingPoint> pts;
-  nlohmann::json used = nlohmann::json::array();
+  FitPoints out;
   // Every jammed packing of the history above the bisection's phi_c: the scaling points and
   // the bisection's own jammed probes, which are packings of the same compression. At
   // N ~ 1e3 the six scaling points alone leave Z_c to single-packing noise.
@@ -68,35 +104,24 @@ void ScalingController::fit(Store& store, std::int64_t stage_id, std::int64_t hi
     if (!k.phi || !k.z) continue;
     // A jammed packing without a pressure (the classification alone said so) fits as P = 0.
     const double pressure = k.pressure.value_or(0);
-    pts.push_back({*k.phi, pressure, *k.z});
-    used.push_back({*k.phi, pressure, *k.z, k.job});
+    out.points.push_back({*k.phi, pressure, *k.z});
+    out.used.push_back({*k.phi, pressure, *k.z, k.job});
   }
+  return out;
+}
+
+void ScalingController::fit(Store& store, std::int64_t stage_id, std::int64_t history_id,
+                            const std::string& label, double phi_c, double bracket_lo) {
+  const FitPoints pts = fit_points(store, history_id, label, phi_c);
+  const std::size_t n = pts.points.size();
   for (const char* mode : {"free", "fixed"}) {
-    bool fixed = std::string(mode) == "fixed";
-    ScalingFit f;
-    std::string status;
-    if (static_cast<int>(pts.size()) < stage_.scaling.min_points) {
-      status = "too_few_points";
-      f.message = fmt::format("{} jammed packings, min_points is {}", pts.size(),
-                              stage_.scaling.min_points);
-    } else {
-      // phi_c cannot lie below a probe that relaxed unjammed: a free optimum there is a
-      // finite-size wobble of the fit.
-      f = fixed ? fit_scaling(pts, phi_c, phi_c) : fit_scaling_above(pts, bracket_lo, phi_c);
-      status = f.ok ? "ok" : "failed";
-    }
-    store.scaling_store().save_fit(stage_id, history_id, mode, status, f,
-                                   static_cast<int>(pts.size()), used);
-    store.event("fit." + status, {{"history", label}, {"mode", mode}, {"points", pts.size()}},
+    ModeFit m = fit_mode(pts.points, std::string(mode) == "fixed", phi_c, bracket_lo,
+                         stage_.scaling.min_points);
+    store.scaling_store().save_fit(stage_id, history_id, mode, m.status, m.fit, static_cast<int>(n),
+                                   pts.used);
+    store.event("fit." + m.status, {{"history", label}, {"mode", mode}, {"points", n}},
                 {.study = ctx_.study_id});
-    if (status == "ok")
-      spdlog::info(
-          "fit {} (phi_c {}): phi_c={:.5f}±{:.1g} Z_c={:.3f}±{:.2g} alpha={:.3f}±{:.2g} "
-          "beta={:.3f}±{:.2g} ({} points)",
-          label, mode, f.phi_c, f.phi_c_se, f.z_c, f.z_c_se, f.alpha, f.alpha_se, f.beta, f.beta_se,
-          pts.size());
-    else
-      spdlog::warn("fit {} (phi_c {}): {}: {}", label, mode, status, f.message);
+    log_fit(label, mode, m, n);
   }
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 #include "control/stage_controller.hpp"
+#include "logic/power_law_fit.hpp"
 
 namespace jamlab::orch {
 
@@ -12,6 +13,16 @@ class ScalingController : public StageController {
   int expected_more_jobs(Store& store) override;
 
  private:
+  // The jammed packings a history's fit is made of, and the same with their jobs as the fit
+  // records them ([phi, pressure, z, job] each).
+  struct FitPoints {
+    std::vector<ScalingPoint> points;
+    nlohmann::json used = nlohmann::json::array();
+  };
+  // Records the packings that contradict the bracket as it goes.
+  FitPoints fit_points(Store& store, std::int64_t history_id, const std::string& label,
+                       double phi_c);
+  // Both fits of the history (phi_c free and fixed), written with their events.
   void fit(Store& store, std::int64_t stage_id, std::int64_t history_id, const std::string& label,
            double phi_c, double bracket_lo);
   const StudyContext& ctx_;
