@@ -168,84 +168,103 @@ void Scheduler::reconcile_all() {
   for (auto& c : controllers_) c->reconcile(store_);
 }
 
+bool Scheduler::fail_if_start_missing(const PendingJob& job) {
+  auto kind = get_dotted(job.spec, "protocol.start.kind");
+  if (!kind || !kind->is_string() || kind->get<std::string>() != "checkpoint") return false;
+  auto path = get_dotted(job.spec, "protocol.start.path");
+  std::error_code ec;
+  if (!path || !path->is_string() ||
+      !std::filesystem::path(path->get<std::string>()).is_absolute() ||
+      std::filesystem::is_regular_file(path->get<std::string>(), ec))
+    return false;
+  spdlog::warn("job {}: start checkpoint {} is missing", job.hash.substr(0, 12),
+               path->get<std::string>());
+  store_.job_failed(job.id, "checkpoint_missing", path->get<std::string>());
+  return true;
+}
+
+std::optional<std::filesystem::path> Scheduler::yield_checkpoint(const PendingJob& job) {
+  auto prev = store_.yield_checkpoint(job.id);
+  if (!prev) return std::nullopt;
+  std::filesystem::path ckpt = std::filesystem::path(*prev) / "checkpoint-yield.bin";
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(ckpt, ec)) return ckpt;
+  spdlog::warn("job {}: yielded attempt left no {}; starting over", job.hash.substr(0, 12),
+               ckpt.string());
+  return std::nullopt;
+}
+
+Scheduler::NewAttempt Scheduler::record_attempt(PendingJob job) {
+  NewAttempt a;
+  // A job whose last attempt yielded (walltime, SIGUSR1) continues from that attempt's
+  // checkpoint instead of starting over.
+  a.resume = yield_checkpoint(job);
+  a.dir = opt_.runs_dir / job.hash.substr(0, 16) / fmt::format("attempt-{}", job.attempts + 1);
+  a.id = store_.start_attempt(job, executor_.name(), a.dir.string());
+  if (a.resume) store_.set_resume_from(a.id, a.resume->string());
+  a.job = std::move(job);
+  return a;
+}
+
+LaunchInfo Scheduler::start_worker(const NewAttempt& a) {
+  LaunchRequest r = launch_request(a.job, a.id, a.dir);
+  r.resume_checkpoint = a.resume;
+  try {
+    std::filesystem::create_directories(a.dir);
+    // The worker resumes through its job file: the same job, starting from the checkpoint
+    // (which holds the step count and the compression's anchor, so the run continues where it
+    // stopped).
+    nlohmann::json spec = a.job.spec;
+    if (a.resume)
+      spec["protocol"]["start"] = {{"kind", "checkpoint"}, {"path", a.resume->string()}};
+    contract::write_file_atomically(r.job_file, spec.dump(2) + "\n");
+    return executor_.launch(r);
+  } catch (const std::exception& e) {
+    give_up_launch(a, e.what());
+  }
+}
+
+void Scheduler::give_up_launch(const NewAttempt& a, const std::string& why) {
+  // Disk full, a read-only or vanished runs directory: nothing the job did wrong. The
+  // attempt is given up without counting and the run stops; the same command continues
+  // once the directory is writable again. (If even this cannot be recorded, the next start
+  // finds the attempt running without a process and re-queues it the same way.)
+  try {
+    Transaction tx = store_.transaction();
+    store_.end_attempt(a.id, "lost", "launch_failed", why, std::nullopt, std::nullopt);
+    store_.job_requeue(a.job.id, false, "launch failed");
+    tx.commit();
+  } catch (const std::exception&) {
+  }
+  throw StorageError(fmt::format(
+      "cannot start an attempt in {}: {}. Nothing was lost: make room or make the directory "
+      "writable, then run the same command again",
+      a.dir.string(), why));
+}
+
 bool Scheduler::launch_next() {
-  std::optional<PendingJob> job;
-  std::int64_t attempt_id = 0;
-  std::filesystem::path dir;
-  std::optional<std::filesystem::path> resume;
+  NewAttempt a;
   {
     Transaction tx = store_.transaction();
-    job = store_.next_pending(ctx_.study_id);
+    std::optional<PendingJob> job = store_.next_pending(ctx_.study_id);
     if (!job) return false;
     // A job branching from a checkpoint that is gone (a trunk's directory cleaned up) would
     // fail with bad input: fail it here, and the bisection replaces it with a job from scratch.
-    if (auto kind = get_dotted(job->spec, "protocol.start.kind");
-        kind && kind->is_string() && kind->get<std::string>() == "checkpoint") {
-      auto path = get_dotted(job->spec, "protocol.start.path");
-      std::error_code ec;
-      if (path && path->is_string() &&
-          std::filesystem::path(path->get<std::string>()).is_absolute() &&
-          !std::filesystem::is_regular_file(path->get<std::string>(), ec)) {
-        spdlog::warn("job {}: start checkpoint {} is missing", job->hash.substr(0, 12),
-                     path->get<std::string>());
-        store_.job_failed(job->id, "checkpoint_missing", path->get<std::string>());
-        reconcile_all();
-        tx.commit();
-        return true;
-      }
+    if (fail_if_start_missing(*job)) {
+      reconcile_all();
+      tx.commit();
+      return true;
     }
-    // A job whose last attempt yielded (walltime, SIGUSR1) continues from that attempt's
-    // checkpoint instead of starting over.
-    if (auto prev = store_.yield_checkpoint(job->id)) {
-      std::filesystem::path ckpt = std::filesystem::path(*prev) / "checkpoint-yield.bin";
-      std::error_code ec;
-      if (std::filesystem::is_regular_file(ckpt, ec))
-        resume = ckpt;
-      else
-        spdlog::warn("job {}: yielded attempt left no {}; starting over", job->hash.substr(0, 12),
-                     ckpt.string());
-    }
-    dir = opt_.runs_dir / job->hash.substr(0, 16) / fmt::format("attempt-{}", job->attempts + 1);
-    attempt_id = store_.start_attempt(*job, executor_.name(), dir.string());
-    if (resume) store_.set_resume_from(attempt_id, resume->string());
+    a = record_attempt(std::move(*job));
     tx.commit();
   }
   // The attempt is recorded before anything starts: a crash from here on leaves a 'running'
   // attempt that the next start finds and resolves.
-  LaunchRequest r = launch_request(*job, attempt_id, dir);
-  r.resume_checkpoint = resume;
-  LaunchInfo info;
-  try {
-    std::filesystem::create_directories(dir);
-    // The worker resumes through its job file: the same job, starting from the checkpoint
-    // (which holds the step count and the compression's anchor, so the run continues where it
-    // stopped).
-    nlohmann::json spec = job->spec;
-    if (resume) spec["protocol"]["start"] = {{"kind", "checkpoint"}, {"path", resume->string()}};
-    contract::write_file_atomically(r.job_file, spec.dump(2) + "\n");
-    info = executor_.launch(r);
-  } catch (const std::exception& e) {
-    // Disk full, a read-only or vanished runs directory: nothing the job did wrong. The
-    // attempt is given up without counting and the run stops; the same command continues
-    // once the directory is writable again. (If even this cannot be recorded, the next start
-    // finds the attempt running without a process and re-queues it the same way.)
-    std::string why = e.what();
-    try {
-      Transaction tx = store_.transaction();
-      store_.end_attempt(attempt_id, "lost", "launch_failed", why, std::nullopt, std::nullopt);
-      store_.job_requeue(job->id, false, "launch failed");
-      tx.commit();
-    } catch (const std::exception&) {
-    }
-    throw StorageError(fmt::format(
-        "cannot start an attempt in {}: {}. Nothing was lost: make room or make the directory "
-        "writable, then run the same command again",
-        dir.string(), why));
-  }
-  started_[attempt_id] = now();
+  LaunchInfo info = start_worker(a);
+  started_[a.id] = now();
   if (info.deferred) return true;  // recorded by flush_launches()
   Transaction tx = store_.transaction();
-  store_.record_launch(attempt_id, info);
+  store_.record_launch(a.id, info);
   tx.commit();
   return true;
 }

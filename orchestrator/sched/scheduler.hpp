@@ -93,7 +93,23 @@ class Scheduler {
   void register_study();
   void recover();
   void reconcile_all();
+  // Starts the next pending job, if any; true when one was started or failed before it.
   bool launch_next();
+  // An attempt recorded as running, before its worker starts.
+  struct NewAttempt {
+    PendingJob job;
+    std::int64_t id = 0;
+    std::filesystem::path dir;
+    std::optional<std::filesystem::path> resume;  // the checkpoint it continues from
+  };
+  // Fails the job when it branches from a checkpoint file that is gone; true if it did.
+  bool fail_if_start_missing(const PendingJob& job);
+  // The checkpoint the job's yielded attempt left, when it is still there.
+  std::optional<std::filesystem::path> yield_checkpoint(const PendingJob& job);
+  NewAttempt record_attempt(PendingJob job);
+  // Writes the job file and launches; on failure gives the attempt up and throws StorageError.
+  LaunchInfo start_worker(const NewAttempt& a);
+  [[noreturn]] void give_up_launch(const NewAttempt& a, const std::string& why);
   void flush_launches();
   void handle(const Completion& c);
   void finish_attempt(std::int64_t attempt_id, std::int64_t job_id, const Completion& c,
