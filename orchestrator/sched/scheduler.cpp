@@ -407,6 +407,64 @@ bool Scheduler::handle_interrupt(bool& yielding, double& yield_asked_at) {
   return true;
 }
 
+Scheduler::RunLoop Scheduler::start_loop() {
+  RunLoop loop;
+  loop.last_beat = now();
+  loop.last_progress_line = now();
+  loop.progress_lines = opt_.progress_every_s > 0 && !(opt_.progress && opt_.progress->enabled());
+  return loop;
+}
+
+bool Scheduler::fill_slots() {
+  bool launched = false;
+  while (executor_.running() < opt_.slots && launch_next()) launched = true;
+  return launched;
+}
+
+bool Scheduler::finish_if_no_work() {
+  Transaction tx = store_.transaction();
+  reconcile_all();
+  if (store_.next_pending(ctx_.study_id).has_value()) {
+    tx.commit();
+    return false;
+  }
+  store_.end_session(*store_.session(), "finished");
+  tx.commit();
+  return true;
+}
+
+bool Scheduler::handle_completions(RunLoop& loop) {
+  const auto done = executor_.wait(opt_.poll);
+  // A job already waiting (another stage's, another history's) starts before the results
+  // are ingested, so that the ingestion overlaps its run instead of holding the freed slot.
+  // Which jobs run does not change: only jobs known before these results can start here, and
+  // a probe's start checkpoint only shortens its compression.
+  if (!done.empty() && !loop.yielding) fill_slots();
+  for (const auto& c : done) {
+    loop.dirty = true;
+    handle(c);
+    ++loop.handled;
+    if (opt_.stop_dead_after && opt_.stop_dead_after(loop.handled)) return true;
+  }
+  return false;
+}
+
+void Scheduler::log_progress_if_due(RunLoop& loop) {
+  if (!loop.progress_lines || now() - loop.last_progress_line < opt_.progress_every_s) return;
+  log_progress();
+  loop.last_progress_line = now();
+}
+
+void Scheduler::heartbeat_if_due(RunLoop& loop) {
+  if (now() - loop.last_beat <= opt_.heartbeat_s) return;
+  std::vector<std::int64_t> ids;
+  for (const auto& a : store_.running_attempts()) ids.push_back(a.record.attempt_id);
+  Transaction tx = store_.transaction();
+  store_.heartbeat(ids);
+  tx.commit();
+  loop.last_beat = now();
+}
+
 RunSummary Scheduler::run() {
   open_session();
   recover();
@@ -415,74 +473,34 @@ RunSummary Scheduler::run() {
     reconcile_all();
     tx.commit();
   }
-  RunSummary result;
-  double last_beat = now();
-  double last_progress_line = now();
-  const bool progress_lines =
-      opt_.progress_every_s > 0 && !(opt_.progress && opt_.progress->enabled());
-  bool dirty = true;      // the progress bar needs redrawing
-  bool yielding = false;  // a signal came: no new launches, the workers are checkpointing
-  double yield_asked_at = 0;
+  RunLoop loop = start_loop();
   while (true) {
     if (opt_.interrupt && opt_.interrupt->load() > 0 &&
-        handle_interrupt(yielding, yield_asked_at)) {
-      result = summary();
+        handle_interrupt(loop.yielding, loop.yield_asked_at)) {
+      RunSummary result = summary();
       result.interrupted = true;
       return result;
     }
-    if (!yielding)
-      while (executor_.running() < opt_.slots && launch_next()) dirty = true;
+    if (!loop.yielding && fill_slots()) loop.dirty = true;
     flush_launches();
-    if (dirty) report_progress();
-    dirty = false;
-    if (executor_.running() == 0 && !yielding) {
-      Transaction tx = store_.transaction();
-      reconcile_all();
-      bool more = store_.next_pending(ctx_.study_id).has_value();
-      if (!more) {
-        store_.end_session(*store_.session(), "finished");
-        tx.commit();
-        break;
-      }
-      tx.commit();
+    if (loop.dirty) report_progress();
+    loop.dirty = false;
+    if (executor_.running() == 0 && !loop.yielding) {
+      if (finish_if_no_work()) break;
       continue;
     }
-    const auto done = executor_.wait(opt_.poll);
-    // A job already waiting (another stage's, another history's) starts before the results
-    // are ingested, so that the ingestion (about 4 ms a job) overlaps its run instead of
-    // holding the freed slot. Which jobs run does not change: only jobs known before these
-    // results can start here, and a probe's start checkpoint only shortens its compression.
-    if (!done.empty() && !yielding)
-      while (executor_.running() < opt_.slots && launch_next()) {
-      }
-    for (const auto& c : done) {
-      dirty = true;
-      handle(c);
-      ++result.handled;
-      if (opt_.stop_dead_after && opt_.stop_dead_after(result.handled)) {
-        auto s = summary();
-        s.handled = result.handled;
-        return s;  // as if killed: no session end, attempts left running
-      }
+    if (handle_completions(loop)) {
+      RunSummary s = summary();
+      s.handled = loop.handled;
+      return s;  // as if killed: no session end, attempts left running
     }
-    if (progress_lines && now() - last_progress_line >= opt_.progress_every_s) {
-      log_progress();
-      last_progress_line = now();
-    }
-    if (now() - last_beat > opt_.heartbeat_s) {
-      std::vector<std::int64_t> ids;
-      for (const auto& a : store_.running_attempts()) ids.push_back(a.record.attempt_id);
-      Transaction tx = store_.transaction();
-      store_.heartbeat(ids);
-      tx.commit();
-      last_beat = now();
-    }
+    log_progress_if_due(loop);
+    heartbeat_if_due(loop);
   }
   if (opt_.progress) opt_.progress->clear();
-  if (progress_lines) log_progress();  // a log always ends with where the study stands
-  int handled = result.handled;
-  result = summary();
-  result.handled = handled;
+  if (loop.progress_lines) log_progress();  // a log always ends with where the study stands
+  RunSummary result = summary();
+  result.handled = loop.handled;
   result.finished = true;
   return result;
 }

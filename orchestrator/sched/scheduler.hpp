@@ -111,6 +111,24 @@ class Scheduler {
   LaunchInfo start_worker(const NewAttempt& a);
   [[noreturn]] void give_up_launch(const NewAttempt& a, const std::string& why);
   void flush_launches();
+  // What run() keeps from one turn of its loop to the next.
+  struct RunLoop {
+    int handled = 0;  // attempts ended in this session
+    double last_beat = 0, last_progress_line = 0;
+    bool progress_lines = false;  // log lines, where there is no progress bar
+    bool dirty = true;            // the progress bar needs redrawing
+    bool yielding = false;        // a signal came: no new launches, the workers are checkpointing
+    double yield_asked_at = 0;
+  };
+  RunLoop start_loop();
+  // Launches pending jobs while slots are free; true if any started.
+  bool fill_slots();
+  // With nothing running: ends the session when no job is left to start; true if it did.
+  bool finish_if_no_work();
+  // Waits for attempts to end and handles them; true when stop_dead_after says stop.
+  bool handle_completions(RunLoop& loop);
+  void log_progress_if_due(RunLoop& loop);
+  void heartbeat_if_due(RunLoop& loop);
   void handle(const Completion& c);
   void finish_attempt(std::int64_t attempt_id, std::int64_t job_id, const Completion& c,
                       const std::filesystem::path& work_dir);
