@@ -69,7 +69,6 @@ class StudyProgress;
 class Store {
  public:
   explicit Store(Db& db) : db_(db) {}
-  Db& db() { return db_; }
   // The unit of atomicity the callers hold (see above).
   Transaction transaction() { return Transaction(db_); }
   // The single-concept stores on this database, defined beside each.
@@ -80,7 +79,6 @@ class Store {
   StageJobs stage_jobs();
   AttemptStore attempt_store();
   StudyProgress study_progress();
-  void set_session(std::int64_t id) { session_ = id; }
   std::optional<std::int64_t> session() const { return session_; }
 
   // Event log (event_log.cpp).
