@@ -93,6 +93,15 @@ void JsonFields::problem(const std::string& key, const std::string& problem) {
   problems_->push_back({path(key), problem});
 }
 
+bool JsonFields::has_problem(const std::string& key) const {
+  const std::string p = path(key);
+  for (const auto& q : *problems_)
+    if (q.path == p || (q.path.size() > p.size() && q.path.compare(0, p.size(), p) == 0 &&
+                        (q.path[p.size()] == '.' || q.path[p.size()] == '[')))
+      return true;
+  return false;
+}
+
 void JsonFields::problem_here(const std::string& problem) {
   problems_->push_back({path_, problem});
 }
@@ -181,19 +190,17 @@ long long JsonFields::integer(const std::string& key, std::optional<long long> f
   return maybe_integer(key, lo, hi).value_or(fallback.value_or(lo));
 }
 
-std::optional<bool> JsonFields::maybe_boolean(const std::string& key) {
+bool JsonFields::boolean(const std::string& key, std::optional<bool> fallback) {
   const nlohmann::json* v = find(key);
-  if (!v) return std::nullopt;
+  if (!v) {
+    missing(key, fallback.has_value());
+    return fallback.value_or(false);
+  }
   if (!v->is_boolean()) {
     problem(key, "must be true or false, got " + describe(*v));
-    return std::nullopt;
+    return fallback.value_or(false);
   }
   return v->get<bool>();
-}
-
-bool JsonFields::boolean(const std::string& key, std::optional<bool> fallback) {
-  if (!find(key)) missing(key, fallback.has_value());
-  return maybe_boolean(key).value_or(fallback.value_or(false));
 }
 
 std::optional<std::string> JsonFields::maybe_text(const std::string& key) {

@@ -5,7 +5,6 @@
 // all in one edit instead of meeting them one run at a time. A view on a nested object shares
 // the problem list of the document it came from.
 #include <array>
-#include <cmath>
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -46,7 +45,6 @@ class JsonFields {
     return obj_.contains(key);
   }
   std::string path(const std::string& key) const;
-  const std::string& path() const { return path_; }
   const nlohmann::json& value() const { return obj_; }  // the object itself ({} when broken)
   const nlohmann::json& raw(const std::string& key);    // marks the key as read; null when absent
 
@@ -78,7 +76,6 @@ class JsonFields {
   // The same, with nothing for an absent or null key and for a value with a problem.
   std::optional<double> maybe_number(const std::string& key, const Range& range);
   std::optional<long long> maybe_integer(const std::string& key, long long lo, long long hi);
-  std::optional<bool> maybe_boolean(const std::string& key);
   std::optional<std::string> maybe_text(const std::string& key);
 
   std::vector<double> number_list(const std::string& key, const Range& range);
@@ -97,6 +94,9 @@ class JsonFields {
   void finish();  // records every key that no getter read
 
   bool ok() const { return problems_->empty(); }  // no problem anywhere in the document
+  // Whether `key`, or anything inside it, has a problem: a check that combines fields skips
+  // those already refused instead of adding a problem that only follows from theirs.
+  bool has_problem(const std::string& key) const;
   const std::vector<FieldProblem>& problems() const { return *problems_; }
   std::vector<std::string> messages() const;  // "path: problem", one per problem
   // Throws InputError at the first problem's path, its message listing every problem.

@@ -58,7 +58,7 @@ std::variant<WorkerResult, ResultProblem> parse_worker_result(const std::string&
   for (const auto& c : kResultColumns)
     if (std::string_view(c.field) != "status" && std::string_view(c.field) != "classification")
       check_column(f, c);
-  if (f.ok() && holds_packing(r.status) && f.raw("phi").is_null())
+  if (!f.has_problem("status") && holds_packing(r.status) && f.raw("phi").is_null())
     f.problem("phi", std::string("is required in a ") + name(r.status) + " result");
   f.object("measurements");
   if (!f.ok()) return ResultProblem{joined(f.messages())};

@@ -38,6 +38,7 @@ std::optional<double> preset_or(const Preset* p, double Preset::*field) {
 }
 
 SceneSpec parse_scene(JsonFields f) {
+  const std::size_t problems_before = f.problems().size();
   SceneSpec s;
   s.material = f.choice("material", "", {"", "glass_beads", "silicone_droplets"});
   const Preset* pre = find_preset(s.material);
@@ -72,7 +73,8 @@ SceneSpec parse_scene(JsonFields f) {
     s.polydispersity_width = poly.number("width", std::nullopt, 0, 1, true, false);
   if (s.polydispersity == "list") {
     s.radii = poly.number_list("radii", 0, kInf, true, true);
-    if (s.radii.empty() && poly.ok()) poly.problem("radii", "must list at least one radius");
+    if (s.radii.empty() && !poly.has_problem("radii"))
+      poly.problem("radii", "must list at least one radius");
   }
   poly.finish();
   // Defaults derived from the scene's scales must be usable numbers; a scene whose scales
@@ -102,7 +104,7 @@ StartSpec parse_start(JsonFields f, const std::string& base_dir) {
   if (st.kind != StartKind::random) {
     st.path = f.text("path", std::nullopt);
     if (st.path.empty()) {
-      if (f.has("path")) f.problem("path", "must not be empty");
+      if (f.raw("path").is_string()) f.problem("path", "must not be empty");
       f.finish();
       return st;
     }
@@ -139,7 +141,8 @@ ProtocolSpec parse_protocol(JsonFields f, const SceneSpec& scene, const std::str
                  {rate_unit_name(RateUnit::kEdgeSpeed), rate_unit_name(RateUnit::kStrainRate),
                   rate_unit_name(RateUnit::kDimensionless)}));
     p.checkpoint_phi = f.number_list("checkpoint_phi", 0, kPhiMax, true, true);
-    if (f.ok() && p.start.kind == StartKind::random && p.phi <= p.phi_start)
+    if (!f.has_problem("phi") && !f.has_problem("phi_start") && p.start.kind == StartKind::random &&
+        p.phi <= p.phi_start)
       f.problem("phi", "target " + describe(f.raw("phi")) + " must exceed phi_start " +
                            std::to_string(p.phi_start));
     JsonFields r = f.object("relax");

@@ -1,6 +1,5 @@
 #include "measure/measure_settings.hpp"
 
-#include <limits>
 #include <string>
 
 #include "contract/json_fields.hpp"
@@ -11,7 +10,6 @@ namespace jamlab::measure {
 namespace {
 
 constexpr int kMaxBins = 1000000;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // An optional bound: absent keeps the default, null clears it, a number must be positive.
 void optional_positive(JsonFields& f, const std::string& key, std::optional<double>& target) {

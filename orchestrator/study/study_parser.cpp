@@ -10,7 +10,6 @@
 #include "contract/json_fields.hpp"
 #include "study/slurm_settings.hpp"
 #include "util/canonical_json.hpp"
-#include "util/json_path.hpp"
 
 namespace jamlab::orch {
 namespace {
@@ -18,7 +17,6 @@ namespace {
 using nlohmann::json;
 
 constexpr long long kNoMax = std::numeric_limits<long long>::max();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A required string that must say something: a blank stage name or bisection reference is as
 // useless as a missing one.
@@ -45,7 +43,7 @@ void check_job_path(JsonFields& f, const std::string& field) {
 
 // The cases as written, one combination each; {json::object()} when there are none.
 std::vector<json> case_combinations(JsonFields& stage, bool& any) {
-  if (!stage.has("cases")) return {json::object()};
+  if (stage.raw("cases").is_null()) return {json::object()};
   if (stage.raw("cases").is_array() && stage.raw("cases").empty()) {
     stage.problem("cases", "empty: a stage with no cases runs nothing, got []");
     return {json::object()};
@@ -63,7 +61,7 @@ std::vector<json> case_combinations(JsonFields& stage, bool& any) {
 
 // `combos` times each axis in key order, the last axis fastest.
 void multiply_axes(JsonFields& stage, std::vector<json>& combos, bool& any) {
-  if (!stage.has("axes")) return;
+  if (stage.raw("axes").is_null()) return;
   JsonFields axes = stage.object("axes");
   if (!stage.raw("axes").is_object()) return;
   if (axes.value().empty()) {
@@ -134,7 +132,10 @@ std::vector<double> log_spaced(double min, double max, int count) {
 
 // execution.slurm: how `--executor slurm` submits (docs/orchestrator.md, Slurm).
 void parse_slurm(JsonFields f, SlurmSettings& out) {
-  if (auto v = f.maybe_text("partition")) out.partition = *v;
+  if (auto v = f.maybe_text("partition")) {
+    if (v->empty()) f.problem("partition", "must not be empty (leave it out for the default)");
+    out.partition = *v;
+  }
   if (auto v = f.maybe_text("time_limit")) {
     try {
       parse_slurm_time_s(*v);
@@ -194,7 +195,7 @@ void parse_execution(JsonFields f, Execution& x) {
 void parse_grid(JsonFields& st, Stage& stage) {
   bool any = false;
   stage.combinations = combinations(st, any);
-  if (!any && !st.has("axes") && !st.has("cases"))
+  if (!any && st.raw("axes").is_null() && st.raw("cases").is_null())
     st.problem_here("a grid needs axes or cases (an empty grid runs nothing)");
   if (auto v = st.maybe_integer("replicas", 1, kNoMax)) stage.grid.replicas = static_cast<int>(*v);
 }
@@ -248,8 +249,8 @@ void parse_dphi(JsonFields& st, ScalingStage& sc) {
     if (st.raw("dphi").empty()) st.problem("dphi", "empty: no packings to fit, got []");
     sc.dphi = st.number_list("dphi", Range::positive());
   } else {
+    const std::size_t before = st.problems().size();
     JsonFields d = st.object("dphi");
-    const std::size_t before = d.problems().size();
     const auto mn = d.number("min", std::nullopt, Range::positive());
     const auto mx = d.number("max", std::nullopt, Range::positive());
     const auto n = d.integer("count", std::nullopt, 1, kNoMax);

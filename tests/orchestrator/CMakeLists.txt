@@ -7,6 +7,7 @@ jamlab_add_test(orch_unit_tests LABEL orchestrator
   SOURCES test_migrations.cpp test_canonical.cpp test_study_validation.cpp test_bisection.cpp
           test_fit.cpp test_verdict.cpp test_slurm_commands.cpp test_slurm_executor.cpp
           test_statistics.cpp test_calibration_stats.cpp test_atomic_file.cpp test_contract.cpp
+          test_json_fields.cpp
   LIBS jamlab_test_doubles TIMEOUT 120)
 jamlab_add_test(orch_scheduler_tests LABEL orchestrator
   SOURCES test_scheduler.cpp test_branching.cpp
