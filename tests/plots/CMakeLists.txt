@@ -36,3 +36,9 @@ add_test(NAME plots_finite_size_fit
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_finite_size.py
           --source ${CMAKE_SOURCE_DIR})
 set_tests_properties(plots_finite_size_fit PROPERTIES LABELS unit TIMEOUT 120)
+
+# Which Table I row each history's scaling figures are drawn against.
+add_test(NAME plots_paper_rows
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_paper_rows.py
+          --source ${CMAKE_SOURCE_DIR})
+set_tests_properties(plots_paper_rows PROPERTIES LABELS unit TIMEOUT 60)

@@ -10,6 +10,7 @@ import tempfile
 
 from . import paper
 from .common import Output
+from .seeds import describe as describe_histories
 from .seeds import system_of
 
 CAPTIONS = {
@@ -30,13 +31,6 @@ CAPTIONS = {
 }
 # Digits Table I prints: a value is read as +- half its last digit.
 PAPER_RESOLUTION = {"phi_c": 0.0005, "z_c": 0.005, "alpha": 0.005, "beta": 0.005}
-
-
-def _paper_row(system, rate):
-    rows = [r for r in paper.TABLE1 if r[0] == system]
-    if not rows or rate is None or rate <= 0:
-        return rows[0] if rows else None
-    return min(rows, key=lambda r: abs(math.log(rate / r[2])))
 
 
 def _fmt(v, prec, err=None):
@@ -86,7 +80,7 @@ def table_one(db, study):
          zhi, al, alo, ahi, be, blo, bhi, contra, _eid) = r
         scene = {"material": mat or "", "force_law": law or "", "friction": fr if fr is not None else 0}
         system = system_of(scene)
-        ref = _paper_row(system, rate) if unit != "dimensionless" else None
+        ref = paper.row_for(system, rate) if unit != "dimensionless" else None
         cells = [f"<td>{html.escape(system)}<br><small>{html.escape(label)} [{html.escape(st)} v{ver}]</small></td>",
                  f"<td>{rate if rate is not None else '-'} {html.escape(unit or '')}</td>",
                  f"<td>{n}</td><td>{ns}</td>", f"<td>{_fmt(pc, 4, pc_ci)}</td>"]
@@ -162,7 +156,8 @@ def figures(db, histories, fit_mode):
     with tempfile.TemporaryDirectory() as tmp:
         out = Output(tmp)
         if histories:
-            plot_scaling(out, histories, fit_mode)
+            plot_scaling(out, histories, fit_mode,
+                         paper.rows_for_histories(describe_histories(db, histories)))
             plot_pressure_natural(out, db, histories, fit_mode)
             plot_pressure_time(out, histories)
             plot_forces(out, db, histories)

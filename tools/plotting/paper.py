@@ -41,3 +41,26 @@ def dimensionless(system, rate, reading, t_ref=None, n=PAPER_N, phi=None):
 def row_dimensionless(row, reading, t_ref=None, n=PAPER_N):
     system, _, rate, phi_c = row[0], row[1], row[2], row[3]
     return dimensionless(system, rate, reading, t_ref, n, phi_c)
+
+
+def row_for(system, rate):
+    """The Table I row of `system` whose rate [m/s, box-edge speed] is nearest `rate` on a log
+    scale; None for a system the table does not hold."""
+    rows = [r for r in TABLE1 if r[0] == system]
+    if not rows or rate is None or rate <= 0:
+        return rows[0] if rows else None
+    return min(rows, key=lambda r: abs(math.log(rate / r[2])))
+
+
+def rows_for_histories(infos):
+    """history id -> its Table I row, for histories whose rate is a box-edge speed in m/s (the
+    table's unit); histories run in another unit are left out rather than matched wrongly."""
+    out = {}
+    for info in infos:
+        protocol = info.spec.get("protocol", {})
+        if protocol.get("rate_unit", "m/s") != "m/s":
+            continue
+        row = row_for(info.system, protocol.get("rate"))
+        if row is not None:
+            out[info.history.id] = row
+    return out

@@ -13,7 +13,18 @@ def _series(history, mode):
     return fit, phi, pres, z
 
 
-def plot_scaling(out, histories, mode):
+def _paper_slope(log, x, law, slope, colour, name):
+    """The paper's exponent as a dashed line through the middle of the fit: Table I gives the
+    slope, not the prefactor, so the slope is what can be compared by eye."""
+    mid = float(np.exp(np.mean(np.log(x))))
+    log.loglog(x, law(mid) * (x / mid) ** slope, "--", color=colour, lw=0.9, alpha=0.7,
+               label=f"paper (Table I): {name} = {slope:.2f}")
+
+
+def plot_scaling(out, histories, mode, paper_rows=None):
+    """paper_rows: history id -> its Table I row (paper.rows_for_histories); each such history
+    gets the paper's exponent, phi_c and Z_c drawn dashed beside its own."""
+    paper_rows = paper_rows or {}
     usable = [h for h in histories if h.jammed()]
     if not usable:
         out.skip("pressure_phi / z_phi", "no jammed packings")
@@ -49,16 +60,29 @@ def plot_scaling(out, histories, mode):
                            label=f"{h.label}: {text}")
                 log.loglog(x, law(x), "-", color=c, lw=1)
             lin.axvline(phi_c, color=c, ls=":", lw=0.8)
+            row = paper_rows.get(h.id)
+            if row is not None and x is not None:
+                _, _, _, paper_phi_c, paper_z_c, paper_alpha, paper_beta = row
+                if quantity == "pressure":
+                    _paper_slope(log, x, law, paper_alpha, c, "alpha")
+                    lin.axvline(paper_phi_c, color=c, ls="--", lw=0.8, alpha=0.7)
+                else:
+                    _paper_slope(log, x, law, paper_beta, c, "beta")
+                    lin.axhline(paper_z_c, color=c, ls="--", lw=0.8, alpha=0.7)
         name = "Pressure [Pa]" if quantity == "pressure" else "Z"
         lin.set_xlabel("phi")
         lin.set_ylabel(name)
         lin.legend(fontsize=7)
-        lin.set_title(f"{name} against phi (dotted: phi_c of the {mode} fit)", fontsize=9)
+        paper_line = "phi_c" if quantity == "pressure" else "Z_c"
+        lin.set_title(f"{name} against phi (dotted: phi_c of the {mode} fit; dashed: the "
+                      f"paper's {paper_line})" if paper_rows else
+                      f"{name} against phi (dotted: phi_c of the {mode} fit)", fontsize=9)
         log.set_xlabel(f"phi - phi_c ({mode} fit)")
         log.set_ylabel(name if quantity == "pressure" else "Z - Z_c")
         if anyfit:
             log.legend(fontsize=7)
-        log.set_title("log-log, lines: power-law fit", fontsize=9)
+        log.set_title("log-log, lines: power-law fit" +
+                      ("; dashed: the paper's exponent" if paper_rows else ""), fontsize=9)
         out.save(fig, f"{quantity}_phi")
 
 
