@@ -5,7 +5,7 @@
 // Pairs are handled in batches (contact_batch.hpp) in three passes, because one pair at a
 // time was latency-bound: each contact is a chain sqrt -> divide -> sqrt -> Coulomb test, and
 // the touching-or-not branch cannot be predicted (in a dense packing a quarter of the list's
-// pairs do not touch, in no pattern); perf put 88% of a step in that loop.
+// pairs do not touch, in no pattern), and that loop is where a step spends its time.
 //   1. gather: every list pair's separation; the touching ones are appended to the batch
 //      without a branch, and the others are listed so that their springs are cleared;
 //   2. arithmetic: the batch's contacts across SIMD lanes, padded to whole vectors, and no
@@ -64,8 +64,8 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
           __builtin_prefetch(&p.vel[ahead]);
           __builtin_prefetch(&p.omega[ahead]);
           if (ahead < own_end) __builtin_prefetch(&torque[ahead], 1);
-          // The arithmetic reads a batch's springs by gathers, all at once; fetching them 64
-          // pairs (24 lines) ahead gained 10-18% at 1e5 and 1e6 (docs/performance.md).
+          // The arithmetic reads a batch's springs by gathers, all at once, which stall on a
+          // large system unless the lines are on their way (docs/performance.md).
           __builtin_prefetch(&spring[std::min(k + 64, last_pair)], 1);
         }
       }

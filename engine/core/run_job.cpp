@@ -131,7 +131,7 @@ std::string rigidity_text(const measure::RigidityCount& c) {
 // The paper's relaxation: damped MD at constant volume until RelaxationMonitor decides. The
 // monitor sees the translational kinetic energy only: the paper damps translation alone, so
 // grains that spun up during compression keep spinning in an unjammed packing, and with
-// rotation counted such packings ran to relax.max_steps (68% of the quickstart's steps). A
+// rotation counted such packings ran to relax.max_steps, most of a small study's steps. A
 // spinning grain whose centre is at rest cannot touch anything, so the answer is certain.
 // `rigidity` counts the current packing's contacts (relax.stop_on_creep only).
 template <class Advance, class Yielded, class Rigidity>

@@ -6,7 +6,7 @@
 // the owner of j adds after a barrier, threads in order. Slots are assigned once per list
 // build, in the order the thread's rows first reach each particle, so a given thread count
 // always gives the same bits. Spills are the pairs across range boundaries, a small fraction
-// (6.9% at 1e4); full per-thread force arrays, zeroed and summed every step, cost more than
+// of all pairs; full per-thread force arrays, zeroed and summed every step, cost more than
 // the pairs themselves once the kernel was vectorised, and moved every cache line between the
 // cores. One slot per particle rather than one record per pair: each byte of the spills
 // crosses between the cores every step (2.4 pairs per particle cross at 1e4).

@@ -1,8 +1,8 @@
 #pragma once
 // `jamlab-worker --spare`: a worker started ahead of its job. The local executor keeps one
 // waiting while another runs, so that a job's start costs a write to a socket rather than a
-// process start (dynamic loading, static initialisers: about 6 ms a job on this machine, most
-// of the orchestrator's overhead on short jobs; docs/performance.md).
+// process start (dynamic loading, static initialisers: most of the orchestrator's overhead on
+// short jobs; docs/performance.md).
 //
 // Protocol, on file descriptor 0 (one end of a socket pair; docs/worker-contract.md):
 //   1. the spare writes one byte 'R' once it is loaded and ready;

@@ -82,8 +82,8 @@ namespace {
 
 // Starts the worker in a process group of its own with stdin from /dev/null and stdout and
 // stderr appended to the given files. posix_spawn (vfork semantics) rather than fork: a fork
-// marks every page of the orchestrator copy-on-write, and the page faults that followed cost
-// about 4 ms a job on this virtual machine. Should posix_spawn fail (the worker binary gone
+// marks every page of the orchestrator copy-on-write, and the page faults that follow are paid
+// on every job. Should posix_spawn fail (the worker binary gone
 // mid-study, say), fork does the same as before: the reason in the stderr file, exit 127,
 // and the attempt fails as crashed rather than stopping the run as a storage error.
 pid_t spawn_worker(std::vector<std::string>& args, const std::string& out, const std::string& err) {

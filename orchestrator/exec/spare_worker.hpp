@@ -1,8 +1,8 @@
 #pragma once
 // A worker process started before its job (`jamlab-worker --spare`, engine/worker/spare.hpp):
 // the local executor keeps one loading while another job runs and hands it the next job over
-// a socket, so that a job's start no longer waits for a process to load (about 6 ms a job
-// here, most of the orchestrator's overhead on short jobs).
+// a socket, so that a job's start no longer waits for a process to load (most of the
+// orchestrator's overhead on short jobs).
 //
 // A spare is only used once it has said it is ready and while the environment is the one it
 // was started with (tests and users change variables such as JAMLAB_HEARTBEAT_S between

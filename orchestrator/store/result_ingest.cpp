@@ -25,8 +25,7 @@ bool is_distribution(const nlohmann::json& v) {
 
 // Walks result.measurements: {edges, values, counts} objects are distributions, numbers are
 // scalars, other objects are namespaces ("force.normal"). The two inserts are prepared once
-// per result: preparing one per row cost about 0.5 ms a job, on the path between one job and
-// the next.
+// per result rather than once per row: this is on the path between one job and the next.
 class MeasurementWriter {
  public:
   explicit MeasurementWriter(Db& db)
