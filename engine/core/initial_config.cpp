@@ -25,6 +25,16 @@ std::vector<double> draw_radii(const SceneSpec& s) {
 
 namespace {
 
+// Whether particle i at x keeps clear of all particles placed before it (0..i-1).
+bool clear_of_all(const Vec3& x, std::size_t i, const std::vector<double>& radii,
+                  const std::vector<Vec3>& pos, const PeriodicBox& box) {
+  for (std::size_t j = 0; j < i; ++j) {
+    const Vec3 d = box.minimum_image(x - pos[j]);
+    if (dot(d, d) < (radii[i] + radii[j]) * (radii[i] + radii[j])) return false;
+  }
+  return true;
+}
+
 // The particles placed so far, binned in a cubic cell grid with cells no smaller than the
 // largest diameter: a trial position can only touch particles in its own or the 26
 // neighbouring cells, so each test costs a few distances instead of one per placed particle.
@@ -35,18 +45,16 @@ class InsertionGrid {
         inv_cell_(cells_ / edge),
         bins_(static_cast<std::size_t>(cells_) * cells_ * cells_) {}
 
-  // Fewer than 3 cells a side: the neighbouring cells would be the same cells seen again, so
-  // only a position's own cell is searched and the caller must test every placed particle.
-  bool tiny() const { return cells_ < 3; }
-
-  // Whether particle i at x keeps clear of every particle binned near x.
+  // Whether particle i at x keeps clear of every particle placed before it. Fewer than 3
+  // cells a side, the neighbouring cells would be the same cells seen again, so every placed
+  // particle is tested instead.
   bool clear(const Vec3& x, std::size_t i, const std::vector<double>& radii,
              const std::vector<Vec3>& pos, const PeriodicBox& box) const {
+    if (cells_ < 3) return clear_of_all(x, i, radii, pos, box);
     const int cx = coord(x.x), cy = coord(x.y), cz = coord(x.z);
-    const int reach = cells_ >= 3 ? 1 : 0;
-    for (int dz = -reach; dz <= reach; ++dz)
-      for (int dy = -reach; dy <= reach; ++dy)
-        for (int dx = -reach; dx <= reach; ++dx) {
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
           for (std::uint32_t j : bins_[bin(cx + dx, cy + dy, cz + dz)]) {
             const Vec3 d = box.minimum_image(x - pos[j]);
             const double touch = radii[i] + radii[j];
@@ -75,16 +83,6 @@ class InsertionGrid {
   std::vector<std::vector<std::uint32_t>> bins_;
 };
 
-// Whether particle i at x keeps clear of all particles placed before it (0..i-1).
-bool clear_of_all(const Vec3& x, std::size_t i, const std::vector<double>& radii,
-                  const std::vector<Vec3>& pos, const PeriodicBox& box) {
-  for (std::size_t j = 0; j < i; ++j) {
-    const Vec3 d = box.minimum_image(x - pos[j]);
-    if (dot(d, d) < (radii[i] + radii[j]) * (radii[i] + radii[j])) return false;
-  }
-  return true;
-}
-
 // Draws uniform positions for particle i until one overlaps no particle placed before it;
 // false when none of max_tries does.
 bool place_particle(std::size_t i, const std::vector<double>& radii, RandomStream& rng,
@@ -94,9 +92,7 @@ bool place_particle(std::size_t i, const std::vector<double>& radii, RandomStrea
   const long long max_tries = 100000;
   for (long long attempt = 0; attempt < max_tries; ++attempt) {
     const Vec3 x{rng.uniform() * edge, rng.uniform() * edge, rng.uniform() * edge};
-    bool clear = grid.clear(x, i, radii, p.pos, sys.box);
-    if (grid.tiny() && clear) clear = clear_of_all(x, i, radii, p.pos, sys.box);
-    if (clear) {
+    if (grid.clear(x, i, radii, p.pos, sys.box)) {
       p.pos[i] = x;
       grid.insert(x, i);
       return true;

@@ -368,19 +368,20 @@ void Scheduler::cancel_running(const char* why) {
   tx.commit();
 }
 
-bool Scheduler::handle_interrupt(bool& yielding, double& yield_asked_at) {
+bool Scheduler::handle_interrupt(RunLoop& loop) {
   if (opt_.progress) opt_.progress->clear();
   // Attempts that ended meanwhile keep their results.
   for (const auto& c : executor_.wait(std::chrono::milliseconds(0))) handle(c);
-  if (opt_.interrupt->load() > 1 || (yielding && now() - yield_asked_at > opt_.yield_grace_s)) {
+  if (opt_.interrupt->load() > 1 ||
+      (loop.yielding && now() - loop.yield_asked_at > opt_.yield_grace_s)) {
     spdlog::warn("stopping {} running worker(s) now; their attempts are cancelled",
                  executor_.running());
     cancel_running("interrupted by the user");
     return true;
   }
-  if (!yielding) {
-    yielding = true;
-    yield_asked_at = now();
+  if (!loop.yielding) {
+    loop.yielding = true;
+    loop.yield_asked_at = now();
     int asked = 0;
     for (const auto& a : store_.running_attempts()) {
       if (executor_.request_yield(a.record.attempt_id)) {
@@ -475,8 +476,7 @@ RunSummary Scheduler::run() {
   }
   RunLoop loop = start_loop();
   while (true) {
-    if (opt_.interrupt && opt_.interrupt->load() > 0 &&
-        handle_interrupt(loop.yielding, loop.yield_asked_at)) {
+    if (opt_.interrupt && opt_.interrupt->load() > 0 && handle_interrupt(loop)) {
       RunSummary result = summary();
       result.interrupted = true;
       return result;

@@ -121,6 +121,9 @@ class Scheduler {
     double yield_asked_at = 0;
   };
   RunLoop start_loop();
+  // A signal: the first asks the workers to checkpoint, a second (or the grace running out)
+  // cancels them; true when the run must stop now.
+  bool handle_interrupt(RunLoop& loop);
   // Launches pending jobs while slots are free; true if any started.
   bool fill_slots();
   // With nothing running: ends the session when no job is left to start; true if it did.
@@ -137,8 +140,6 @@ class Scheduler {
   RunSummary summary();
   void report_progress();
   void log_progress();  // one line, for logs without a terminal
-  // After a signal: asks the workers to yield and waits; true when the session should end.
-  bool handle_interrupt(bool& yielding, double& yield_asked_at);
   void cancel_running(const char* why);
   void log_attempt_end(std::int64_t job_id, std::int64_t attempt_id, const Verdict& v);
   double eta_seconds();
