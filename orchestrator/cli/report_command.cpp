@@ -108,8 +108,13 @@ void print_ensemble_seeds(const EnsembleReportRow& e) {
         fmt::format("{}{}: {}", per_seed.empty() ? "" : ", ", m["seed"].dump(),
                     m["phi_c"].is_number() ? fmt::format("{:.4f}", m["phi_c"].get<double>()) : "-");
   std::cout << fmt::format(
-      "    {} [{} v{}] phi_c per seed {}{}\n", e.label, e.study, e.version, per_seed,
-      e.contradictions > 0 ? fmt::format("  CONTRADICTIONS: {}", e.contradictions) : "");
+      "    {} [{} v{}] phi_c per seed {}{}{}\n", e.label, e.study, e.version, per_seed,
+      e.contradictions > 0 ? fmt::format("  CONTRADICTIONS: {}", e.contradictions) : "",
+      e.ill_conditioned_members > 0
+          ? fmt::format("  ILL-CONDITIONED: {} of {} seeds fit ill-conditioned alone, and the "
+                        "pooled fit uses their points (see per history)",
+                        e.ill_conditioned_members, e.n_seeds)
+          : "");
 }
 
 // One row per ensemble: phi_c over the seeds, the jamming window, the pooled fit.

@@ -35,6 +35,7 @@ EnsembleReportRow ensemble_row(const Statement& q) {
   r.beta = estimate_range(q, 22);
   r.contradictions = q.int64(25);
   r.seeds = nlohmann::json::parse(q.text(26));
+  r.ill_conditioned_members = q.int64(27);
   return r;
 }
 
@@ -68,8 +69,11 @@ std::vector<EnsembleReportRow> ensemble_report_rows(Db& db) {
               " e.n, e.n_seeds, e.phi_c_mean, e.phi_c_ci68, e.phi_c_sd, e.phi_half,"
               " e.phi_half_ci68, e.window_width, e.window_unresolved, e.z_c, e.z_c_lo, e.z_c_hi,"
               " e.alpha, e.alpha_lo, e.alpha_hi, e.beta, e.beta_lo, e.beta_hi, e.contradictions,"
-              " e.seeds FROM v_ensembles e ORDER BY e.study, e.version, (SELECT MIN(m.history_id)"
-              " FROM ensemble_members m WHERE m.ensemble_id = e.ensemble_id)");
+              " e.seeds, (SELECT COUNT(DISTINCT f.history_id) FROM fits f JOIN ensemble_members m"
+              " ON m.history_id = f.history_id WHERE m.ensemble_id = e.ensemble_id AND"
+              " f.quality = 'ill-conditioned') FROM v_ensembles e ORDER BY e.study, e.version,"
+              " (SELECT MIN(m.history_id) FROM ensemble_members m WHERE m.ensemble_id ="
+              " e.ensemble_id)");
   std::vector<EnsembleReportRow> out;
   while (q.step()) out.push_back(ensemble_row(q));
   return out;

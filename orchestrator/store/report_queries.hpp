@@ -43,6 +43,9 @@ struct EnsembleReportRow {
   EstimateRange z_c, alpha, beta;
   std::int64_t contradictions = 0;
   nlohmann::json seeds;  // [{seed, history_id, phi_c}, ...]
+  // Members whose own fits are ill-conditioned: the pooled fit is built from their points, so
+  // it inherits the doubt even when it converges.
+  std::int64_t ill_conditioned_members = 0;
 };
 
 struct HistoryReportRow {

@@ -378,6 +378,32 @@ TEST(Cli, ContradictingPackingsAreRecordedAndCounted) {
   EXPECT_NE(slurp(dir / "rep").find("CONTRADICTIONS: 1"), std::string::npos) << slurp(dir / "rep");
 }
 
+// The pooled fit of an ensemble is built from its seeds' points: when a seed's own fits are
+// ill-conditioned, the ensemble's line says so instead of printing the pooled values bare.
+TEST(Cli, EnsembleLineFlagsSeedsWhoseFitsAreIllConditioned) {
+  TempDir dir;
+  std::ofstream(dir / "c.json") << R"({"name": "c", "seed": 1,
+    "base": {"scene": {"n": 10}, "protocol": {}},
+    "stages": [{"name": "phi_c", "kind": "bisection", "lo": 0.60, "hi": 0.70, "tolerance": 0.004,
+                "max_probes": 8},
+               {"name": "scaling", "kind": "scaling", "bisection": "phi_c",
+                "dphi": [0.005, 0.01, 0.02, 0.03], "min_points": 3}]})";
+  const std::string db = (dir / "c.db").string();
+  ASSERT_EQ(run({jamlab(), "run", (dir / "c.json").string(), "--db", db, "--worker", fake_worker()},
+                dir / "run"),
+            0)
+      << slurp(dir / "run");
+  const std::string flag = "ILL-CONDITIONED: 1 of 1 seeds fit ill-conditioned alone";
+  ASSERT_EQ(run({jamlab(), "report", "--db", db}, dir / "rep"), 0);
+  EXPECT_EQ(slurp(dir / "rep").find(flag), std::string::npos) << slurp(dir / "rep");
+  {
+    Db d(db);
+    Statement(d, "UPDATE fits SET quality = 'ill-conditioned', quality_causes = 'planted'").run();
+  }
+  ASSERT_EQ(run({jamlab(), "report", "--db", db}, dir / "rep2"), 0);
+  EXPECT_NE(slurp(dir / "rep2").find(flag), std::string::npos) << slurp(dir / "rep2");
+}
+
 // A session left open by a jamlab that died: status must not show it as alive.
 TEST(Cli, StatusTellsADeadOrStaleOrchestratorFromALiveOne) {
   TempDir dir;
