@@ -42,3 +42,10 @@ add_test(NAME plots_paper_rows
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_paper_rows.py
           --source ${CMAKE_SOURCE_DIR})
 set_tests_properties(plots_paper_rows PROPERTIES LABELS unit TIMEOUT 60)
+
+# Scaling pooled over seeds with error bars: an oracle for the pooling, then a three-seed
+# study at N = 64 (seconds).
+add_test(NAME plots_seed_scaling
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_seed_scaling.py
+          --bin ${CMAKE_BINARY_DIR}/bin --source ${CMAKE_SOURCE_DIR})
+set_tests_properties(plots_seed_scaling PROPERTIES LABELS physics TIMEOUT 600)

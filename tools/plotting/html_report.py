@@ -16,6 +16,10 @@ from .seeds import system_of
 CAPTIONS = {
     "pressure_phi": "Pressure against phi - phi_c with the power-law fit (paper Fig. 3a)",
     "z_phi": "Z - Z_c against phi - phi_c with the power-law fit (paper Fig. 3b)",
+    "pressure_seeds": "Pressure against phi - phi_c pooled over each ensemble's seeds, error bars "
+                      "from the seed-to-seed scatter",
+    "z_seeds": "Z - Z_c against phi - phi_c pooled over each ensemble's seeds, error bars from "
+               "the seed-to-seed scatter",
     "pressure_natural": "Pressure in natural units (P / G for grains, P R / sigma for droplets)",
     "pressure_time": "Pressure against time across phi_c (paper Fig. 1)",
     "force_normal": "Distribution of normal forces P(f_n), pooled over a history's packings",
@@ -150,6 +154,7 @@ def figures(db, histories, fit_mode):
     from .finite_size import plot_finite_size
     from .forces import plot_forces, plot_forces_pooled, plot_participation
     from .scaling import plot_pressure_natural, plot_scaling
+    from .seed_scaling import plot_seed_scaling
     from .structure import plot_contact_numbers, plot_plasticity, plot_rdf
     from .sweeps import plot_friction_sweep, plot_rate_sweep
     from .timeseries import plot_pressure_time
@@ -158,6 +163,7 @@ def figures(db, histories, fit_mode):
         if histories:
             plot_scaling(out, histories, fit_mode,
                          paper.rows_for_histories(describe_histories(db, histories)))
+            plot_seed_scaling(out, db, histories)
             plot_pressure_natural(out, db, histories, fit_mode)
             plot_pressure_time(out, histories)
             plot_forces(out, db, histories)
