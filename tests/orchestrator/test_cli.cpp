@@ -347,16 +347,21 @@ TEST(Cli, WorkersRunFromACopySoARebuildNeitherCrashesNorMixesSilently) {
       << slurp(dir / "rep");
 }
 
-// An unjammed packing above phi_c is left out of the fit but recorded, and counted in status,
-// report and v_table.
-TEST(Cli, ContradictingPackingsAreRecordedAndCounted) {
-  TempDir dir;
-  std::ofstream(dir / "c.json") << R"({"name": "c", "seed": 1,
+// One bisection and a scaling stage of four points, for the fake worker (jammed above 0.64).
+void write_bisection_and_scaling_study(const fs::path& file) {
+  std::ofstream(file) << R"({"name": "c", "seed": 1,
     "base": {"scene": {"n": 10}, "protocol": {}},
     "stages": [{"name": "phi_c", "kind": "bisection", "lo": 0.60, "hi": 0.70, "tolerance": 0.004,
                 "max_probes": 8},
                {"name": "scaling", "kind": "scaling", "bisection": "phi_c",
                 "dphi": [0.005, 0.01, 0.02, 0.03], "min_points": 3}]})";
+}
+
+// An unjammed packing above phi_c is left out of the fit but recorded, and counted in status,
+// report and v_table.
+TEST(Cli, ContradictingPackingsAreRecordedAndCounted) {
+  TempDir dir;
+  write_bisection_and_scaling_study(dir / "c.json");
   const std::string db = (dir / "c.db").string();
   ::setenv("FAKE_WORKER_UNJAMMED", "0.655 0.665", 1);
   const int rc =
@@ -382,12 +387,7 @@ TEST(Cli, ContradictingPackingsAreRecordedAndCounted) {
 // ill-conditioned, the ensemble's line says so instead of printing the pooled values bare.
 TEST(Cli, EnsembleLineFlagsSeedsWhoseFitsAreIllConditioned) {
   TempDir dir;
-  std::ofstream(dir / "c.json") << R"({"name": "c", "seed": 1,
-    "base": {"scene": {"n": 10}, "protocol": {}},
-    "stages": [{"name": "phi_c", "kind": "bisection", "lo": 0.60, "hi": 0.70, "tolerance": 0.004,
-                "max_probes": 8},
-               {"name": "scaling", "kind": "scaling", "bisection": "phi_c",
-                "dphi": [0.005, 0.01, 0.02, 0.03], "min_points": 3}]})";
+  write_bisection_and_scaling_study(dir / "c.json");
   const std::string db = (dir / "c.db").string();
   ASSERT_EQ(run({jamlab(), "run", (dir / "c.json").string(), "--db", db, "--worker", fake_worker()},
                 dir / "run"),
