@@ -124,23 +124,24 @@ const nlohmann::json& JsonFields::raw(const std::string& key) {
   return v ? *v : kNull;
 }
 
+std::optional<double> JsonFields::checked_number(const nlohmann::json& v, const std::string& at,
+                                                 const Range& range) {
+  std::string why;
+  if (!v.is_number())
+    why = "must be a number, got ";
+  else if (!std::isfinite(v.get<double>()))
+    why = "must be finite, got ";
+  else if (!inside(v.get<double>(), range))
+    why = "must lie in " + show(range) + ", got ";
+  else
+    return v.get<double>();
+  problems_->push_back({at, why + describe(v)});
+  return std::nullopt;
+}
+
 std::optional<double> JsonFields::maybe_number(const std::string& key, const Range& range) {
   const nlohmann::json* v = find(key);
-  if (!v) return std::nullopt;
-  if (!v->is_number()) {
-    problem(key, "must be a number, got " + describe(*v));
-    return std::nullopt;
-  }
-  const double x = v->get<double>();
-  if (!std::isfinite(x)) {
-    problem(key, "must be finite, got " + describe(*v));
-    return std::nullopt;
-  }
-  if (!inside(x, range)) {
-    problem(key, "must lie in " + show(range) + ", got " + describe(*v));
-    return std::nullopt;
-  }
-  return x;
+  return v ? checked_number(*v, path(key), range) : std::nullopt;
 }
 
 double JsonFields::number(const std::string& key, std::optional<double> fallback,
@@ -241,14 +242,12 @@ std::vector<double> JsonFields::number_list(const std::string& key, const Range&
     return out;
   }
   for (std::size_t k = 0; k < v->size(); ++k) {
-    const nlohmann::json wrap = {{"v", (*v)[k]}};
-    JsonFields item(wrap, path(key) + "[" + std::to_string(k) + "]", problems_);
-    const std::size_t before = problems_->size();
-    const std::optional<double> x = item.maybe_number("v", range);
-    // The wrapper's key is not the user's: the problem sits at the element's own path.
-    for (std::size_t p = before; p < problems_->size(); ++p) (*problems_)[p].path = item.path_;
-    if ((*v)[k].is_null()) problem(key + "[" + std::to_string(k) + "]", "must be a number");
-    if (x) out.push_back(*x);
+    const std::string at = path(key) + "[" + std::to_string(k) + "]";
+    if ((*v)[k].is_null()) {  // inside a list, null leaves a hole rather than a default
+      problems_->push_back({at, "must be a number"});
+    } else if (const auto x = checked_number((*v)[k], at, range)) {
+      out.push_back(*x);
+    }
   }
   return out;
 }

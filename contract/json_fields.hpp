@@ -106,6 +106,9 @@ class JsonFields {
   JsonFields(const nlohmann::json& obj, std::string path,
              std::shared_ptr<std::vector<FieldProblem>> problems);
   const nlohmann::json* find(const std::string& key);
+  // v as a number in range, or a problem recorded at `at`.
+  std::optional<double> checked_number(const nlohmann::json& v, const std::string& at,
+                                       const Range& range);
   const nlohmann::json* missing(const std::string& key, bool has_fallback);
 
   const nlohmann::json& obj_;
