@@ -8,9 +8,8 @@ three-seed study (tests/plots/studies/seeds-ci.json, N = 64, seconds on 2 cores)
 import os
 import subprocess
 import sys
-import tempfile
 
-from plot_test_support import arguments, figure_problems, finish, plot, run
+from plot_test_support import arguments, figure_problems, finish, plot, run_study
 
 # Runs under /usr/bin/python3 (numpy): seeds at phi_c 0.60, 0.61, 0.62, each with packings at
 # dphi = 0.01 and 0.1 whose pressures are 10^(1 + s) and 10^(3 + s) for seed offset s.
@@ -46,12 +45,7 @@ def main():
     print(oracle.stdout + oracle.stderr)
     if oracle.returncode != 0:
         problems.append("the pooling disagrees with the oracle (above)")
-    work = args.keep or tempfile.mkdtemp(prefix="jamlab-seed-scaling-")
-    db = os.path.join(work, "seeds-ci.db")
-    cmd = [os.path.join(args.bin, "jamlab"), "run",
-           os.path.join(args.source, "tests", "plots", "studies", "seeds-ci.json"), "--db", db]
-    if run(cmd + (["--jobs", str(args.jobs)] if args.jobs else [])).returncode != 0:
-        sys.exit("jamlab run failed")
+    work, db = run_study(args, "seeds-ci", "jamlab-seed-scaling-", "tests/plots/studies")
     out = os.path.join(work, "plots")
     listing = plot(args, db, out)
     for name in ("pressure_seeds", "z_seeds"):

@@ -27,15 +27,16 @@ def run(cmd):
     return proc
 
 
-def run_study(args, study, prefix):
-    """Runs studies/STUDY.json into a fresh database; returns (work folder, database path)."""
+def run_study(args, study, prefix, folder="studies"):
+    """Runs FOLDER/STUDY.json (FOLDER under the source tree) into a fresh database; returns
+    (work folder, database path)."""
     work = args.keep or tempfile.mkdtemp(prefix=prefix)
     os.makedirs(work, exist_ok=True)
     db = os.path.join(work, study + ".db")
     if os.path.exists(db):
         sys.exit(f"{db} exists already: the test needs a fresh database")
     cmd = [os.path.join(args.bin, "jamlab"), "run",
-           os.path.join(args.source, "studies", study + ".json"), "--db", db]
+           os.path.join(args.source, folder, study + ".json"), "--db", db]
     if args.jobs:
         cmd += ["--jobs", str(args.jobs)]
     if run(cmd).returncode != 0:
