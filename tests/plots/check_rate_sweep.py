@@ -12,7 +12,9 @@ it into a fresh database, plot it, and check from the database with the standard
   - isostaticity at mu = infinity: at the slow rate the free fit's Z_c, rattlers removed, is
     within 0.15 of 4, and below the fast rate's;
   - the droplets' Z_c is within 0.3 of 6 at both rates;
-  - tools/plot wrote rate_sweep (PNG and SVG) and listed it.
+  - tools/plot wrote rate_sweep (PNG and SVG) and listed it;
+  - given the database twice (a study run in parts), tools/plot draws the same rate_sweep:
+    a history in both counts once.
 
     check_rate_sweep.py --bin BUILD/bin --source SOURCE_DIR [--jobs K] [--keep DIR]
 """
@@ -94,6 +96,22 @@ def check_physics(hs):
     return problems
 
 
+def check_parts(args, work, db_path, single):
+    """The sweep figure of the database given twice, as a study run in two parts that share
+    every history, must be the figure of the database alone."""
+    twin = os.path.join(work, "twin.db")
+    with sqlite3.connect(db_path) as src, sqlite3.connect(twin) as dst:
+        src.backup(dst)
+    out = os.path.join(work, "plots-parts")
+    plot(args, [db_path, twin], out)
+    with open(os.path.join(single, "rate_sweep.png"), "rb") as a, \
+            open(os.path.join(out, "rate_sweep.png"), "rb") as b:
+        if a.read() != b.read():
+            return ["rate_sweep.png of the database given twice differs from that of it alone: "
+                    "histories in both parts were counted twice"]
+    return []
+
+
 def main():
     args = arguments(__doc__.splitlines()[0])
     work, db_path = run_study(args, "rate-sweep-ci", "jamlab-rate-sweep-")
@@ -101,6 +119,7 @@ def main():
     problems = check_rates(db) + check_physics(histories(db))
     out = os.path.join(work, "plots")
     problems += figure_problems(out, "rate_sweep", plot(args, db_path, out))
+    problems += check_parts(args, work, db_path, out)
     return finish(args, work, problems, "rate sweep measured, consistent and plotted")
 
 

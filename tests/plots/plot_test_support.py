@@ -45,8 +45,11 @@ def run_study(args, study, prefix, folder="studies"):
 
 
 def plot(args, db, out):
-    """Runs tools/plot; returns what it printed (the paths it wrote)."""
-    proc = run([os.path.join(args.source, "tools", "plot"), "--db", db, "--out", out])
+    """Runs tools/plot on one database, or on a list of them; returns what it printed (the
+    paths it wrote)."""
+    dbs = [db] if isinstance(db, str) else db
+    proc = run([os.path.join(args.source, "tools", "plot"), *(a for d in dbs for a in ("--db", d)),
+                "--out", out])
     if proc.returncode != 0:
         sys.exit("tools/plot failed")
     return proc.stdout

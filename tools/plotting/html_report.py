@@ -181,8 +181,8 @@ def figures(db, histories, fit_mode):
             plot_plasticity(out, db, histories)
             plot_rdf(out, db, histories)
             plot_contact_numbers(out, db, histories)
-            plot_rate_sweep(out, db, histories)
-            plot_friction_sweep(out, db, histories)
+            plot_rate_sweep(out, [(db, histories)])
+            plot_friction_sweep(out, [(db, histories)])
         plot_finite_size(out, db)
         result = []
         for path in out.files:

@@ -1,6 +1,7 @@
 """phi_c and Z_c across compression rate (rate_sweep) and friction (friction_sweep), each point
 pooled over seeds with the seed spread as its error bar; Table I drawn under both readings of
 its rate unit (docs/rate-unit.md)."""
+import json
 import math
 from collections import Counter
 
@@ -45,8 +46,19 @@ def _paper_x(row, reading, n):
     return paper.dimensionless(system, rate, reading, n=n, phi=phi_c)
 
 
-def plot_rate_sweep(out, db, histories):
-    return plot_rate_sweep_of(out, describe(db, histories))
+def describe_parts(parts):
+    """HistoryInfos of [(db, histories)], a study run into several databases. A history that
+    is in more than one (the same job spec but for phi, e.g. rerun with a new bracket) counts
+    once, from the last database that has it."""
+    by_spec = {}
+    for db, histories in parts:
+        for info in describe(db, histories):
+            by_spec[json.dumps(info.spec, sort_keys=True)] = info
+    return list(by_spec.values())
+
+
+def plot_rate_sweep(out, parts):
+    return plot_rate_sweep_of(out, describe_parts(parts))
 
 
 def plot_rate_sweep_of(out, infos, name="rate_sweep"):
@@ -109,8 +121,8 @@ def _mu_axis(mu, lo=3e-3, hi=30.0):
     return lo if mu == 0 else hi if math.isinf(mu) else mu
 
 
-def plot_friction_sweep(out, db, histories):
-    infos = describe(db, histories)
+def plot_friction_sweep(out, parts):
+    infos = describe_parts(parts)
     rate, groups = friction_groups(infos)
     if not groups:
         out.skip("friction_sweep", "no glass histories at three or more frictions at one rate")
