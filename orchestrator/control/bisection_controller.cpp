@@ -25,7 +25,7 @@ std::vector<BisectionController::Row> BisectionController::load(Store& store, st
 }
 
 nlohmann::json BisectionController::trunk_spec(const Row& row) const {
-  return orch::trunk_spec(row.history_spec, params_.lo, params_.hi);
+  return orch::trunk_spec(row.history_spec, params_.lo, params_.hi, stage_.bisection.branch_lo);
 }
 
 nlohmann::json BisectionController::probe_spec(Store& store, const Row& row, double phi,
@@ -78,7 +78,10 @@ void BisectionController::start(Store& store, std::int64_t stage_id) {
     // Without verify_bracket no probe of the first round sits at hi: the trunk runs beside it.
     if (stage_.bisection.branching && !params_.verify_bracket)
       store.ensure_job(trunk_spec(row), kPriorityProbe, stage_id, row.history_id, "probe");
-    add_round(store, row, stage_id, out.state.round, out.next_round);
+    std::vector<double> first = out.next_round;
+    if (stage_.bisection.branch_lo)  // lo waits for the trunk (advance adds it)
+      std::erase_if(first, [&](double phi) { return round_phi(phi) == round_phi(params_.lo); });
+    add_round(store, row, stage_id, out.state.round, first);
   }
   store.set_stage_status(stage_id, "active");
 }
@@ -102,6 +105,17 @@ bool BisectionController::replace_failed_branches(Store& store, const Row& row,
     replaced = true;
   }
   return replaced;
+}
+
+bool BisectionController::add_deferred_lo(Store& store, const Row& row, std::int64_t stage_id,
+                                          const std::vector<ProbeRow>& probes) {
+  if (!stage_.bisection.branch_lo || row.state.round != 0) return false;
+  const double lo = round_phi(params_.lo);
+  for (const auto& p : probes)
+    if (p.round == 0 && round_phi(p.phi) == lo) return false;
+  // The trunk is done (or failed, and then lo compresses from scratch): branch lo from it.
+  add_round(store, row, stage_id, 0, {params_.lo});
+  return true;
 }
 
 bool BisectionController::read_round(Store& store, const Row& row, std::vector<ProbeRow>& probes,
@@ -156,6 +170,7 @@ bool BisectionController::advance(Store& store, Row& row, std::int64_t stage_id)
     if (st == "pending" || st == "running") return false;
   }
   std::vector<ProbeRow> probes = store.probe_store().probes(row.id);
+  if (add_deferred_lo(store, row, stage_id, probes)) return advance(store, row, stage_id);
   // A branched probe that failed (its checkpoint vanished before it ran, or it crashed) is
   // replaced by the same phi compressed from scratch: a missing trunk never fails the study.
   if (replace_failed_branches(store, row, stage_id, probes))

@@ -28,6 +28,9 @@ class BisectionController : public StageController {
   // Failed branched probes of the current round get a job from scratch; true if any did.
   bool replace_failed_branches(Store& store, const Row& row, std::int64_t stage_id,
                                const std::vector<ProbeRow>& probes);
+  // With branch_lo, the verify round's lo probe, once the trunk has ended; true if added.
+  bool add_deferred_lo(Store& store, const Row& row, std::int64_t stage_id,
+                       const std::vector<ProbeRow>& probes);
   // The current round's answers and the earlier rounds'; false while the round still runs.
   bool read_round(Store& store, const Row& row, std::vector<ProbeRow>& probes,
                   std::vector<Probe>& round, std::vector<Probe>& earlier);

@@ -11,16 +11,17 @@
 
 namespace jamlab::orch {
 
-std::vector<double> branch_marks(double lo, double hi) {
+std::vector<double> branch_marks(double lo, double hi, bool below_lo) {
   std::vector<double> marks;
-  for (int i = 0; i < kBranchMarks; ++i)
+  for (int i = below_lo ? -1 : 0; i < kBranchMarks; ++i)
     marks.push_back(round_phi(lo + (hi - lo) * i / kBranchMarks));
   return marks;
 }
 
-nlohmann::json trunk_spec(const nlohmann::json& probe_history_spec, double lo, double hi) {
+nlohmann::json trunk_spec(const nlohmann::json& probe_history_spec, double lo, double hi,
+                          bool below_lo) {
   nlohmann::json j = job_at_phi(probe_history_spec, round_phi(hi));
-  std::vector<double> marks = branch_marks(lo, hi);
+  std::vector<double> marks = branch_marks(lo, hi, below_lo);
   if (auto old = get_dotted(j, "protocol.checkpoint_phi"); old && old->is_array())
     for (const auto& m : *old)
       if (m.is_number()) marks.push_back(m.get<double>());

@@ -15,13 +15,15 @@
 
 namespace jamlab::orch {
 
-// Checkpoints the trunk writes, evenly spaced in [lo, hi).
+// Checkpoints the trunk writes, evenly spaced in [lo, hi); with `below_lo`, one more a step
+// under lo, from which the lo probe can branch (BisectionStage::branch_lo).
 inline constexpr int kBranchMarks = 32;
-std::vector<double> branch_marks(double lo, double hi);
+std::vector<double> branch_marks(double lo, double hi, bool below_lo = false);
 
 // The trunk of a history whose probes run `probe_history_spec` (probe_history), bracketed by
 // [lo, hi]; canonical, so its hash finds the job.
-nlohmann::json trunk_spec(const nlohmann::json& probe_history_spec, double lo, double hi);
+nlohmann::json trunk_spec(const nlohmann::json& probe_history_spec, double lo, double hi,
+                          bool below_lo = false);
 
 struct TrunkBranch {
   std::optional<nlohmann::json> start;  // protocol.start of the branched job; none: scratch

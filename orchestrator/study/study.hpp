@@ -36,6 +36,10 @@ struct BisectionStage {
   // (kBranchMarks of them, evenly spaced in [lo, hi)), and later probes start from the
   // checkpoint just below their phi (docs/orchestrator.md, Branching).
   bool branching = true;
+  // The verify round's lo probe waits for the trunk and starts from its checkpoint below lo
+  // (a 33rd mark, (hi - lo) / 32 under lo), so that the history is compressed once, not twice.
+  // Off by default: the extra mark changes the trunk's spec, and so its job hash.
+  bool branch_lo = false;
   // Probes stop relaxing once their answer is certain (protocol.relax.stop_when_certain).
   bool stop_when_certain = false;
   JammedCriterion jammed;

@@ -229,7 +229,12 @@ void parse_bisection(JsonFields& st, Stage& stage) {
     b.probes_per_round = static_cast<int>(*v);
   b.verify_bracket = st.boolean("verify_bracket", b.verify_bracket);
   b.branching = st.boolean("branching", b.branching);
+  b.branch_lo = st.boolean("branch_lo", b.branch_lo);
   b.stop_when_certain = st.boolean("stop_when_certain", b.stop_when_certain);
+  if (b.branch_lo && !(b.branching && b.verify_bracket))
+    st.problem("branch_lo",
+               "needs branching and verify_bracket (it branches the verify round's "
+               "lo probe from the trunk), got true");
   if (b.verify_bracket && b.max_probes < 2)
     st.problem("max_probes", "must be at least 2 when verify_bracket probes lo and hi, got " +
                                  describe(b.max_probes));

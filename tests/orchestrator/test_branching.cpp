@@ -324,6 +324,45 @@ TEST(Branching, ScalingPackingsStartFromTheTrunkToo) {
             without.scalar("SELECT SUM(steps) FROM results"));
 }
 
+// branch_lo: the verify round's lo probe waits for the trunk and starts from its checkpoint
+// a mark below lo, so that no job but the trunk compresses from scratch, scaling packings
+// included; the bisection and the fit are the ones without it.
+TEST(Branching, LoProbeBranchesFromTheTrunkWithBranchLo) {
+  json s = study_with_scaling(true);
+  s["stages"][0]["branch_lo"] = true;
+  BisectRun with(s);
+  FakeExecutor exec([](const json& j, int) { return fake_with_checkpoints(j, true); });
+  const RunSummary r = with.go(exec, 2);
+  ASSERT_TRUE(r.finished);
+  EXPECT_EQ(r.jobs_failed, 0);
+  ASSERT_GE(exec.launched.size(), 3u);
+  // The trunk runs first and alone, with a 33rd mark a step under lo.
+  const json& trunk = exec.launched[0];
+  EXPECT_EQ(hi_of(trunk), 0.70);
+  const json& marks = trunk["protocol"]["checkpoint_phi"];
+  ASSERT_EQ(marks.size(), 33u);
+  EXPECT_DOUBLE_EQ(marks[0].get<double>(), 0.55 - 0.15 / 32);
+  EXPECT_DOUBLE_EQ(marks[1].get<double>(), 0.55);
+  // Then lo, from that mark's checkpoint; every job after the trunk is branched.
+  EXPECT_EQ(hi_of(exec.launched[1]), 0.55);
+  for (std::size_t i = 1; i < exec.launched.size(); ++i)
+    EXPECT_TRUE(exec.launched[i]["protocol"].contains("start")) << exec.launched[i].dump();
+  EXPECT_NE(exec.launched[1]["protocol"]["start"]["path"].get<std::string>().find(
+                fmt::format("checkpoint-phi-{:.6f}.bin", marks[0].get<double>())),
+            std::string::npos);
+  EXPECT_EQ(with.scalar("SELECT COUNT(*) FROM events WHERE kind='scaling.branch'"), 6);
+  // The same bisection as with the lo probe compressed from scratch, in fewer steps.
+  BisectRun plain_run(study_with_scaling(true));
+  FakeExecutor plain([](const json& j, int) { return fake_with_checkpoints(j, true); });
+  ASSERT_TRUE(plain_run.go(plain, 2).finished);
+  EXPECT_EQ(with.bracket(), plain_run.bracket());
+  EXPECT_EQ(with.probes(), plain_run.probes());
+  EXPECT_EQ(with.scalar("SELECT COUNT(*) FROM fits WHERE status='ok'"),
+            plain_run.scalar("SELECT COUNT(*) FROM fits WHERE status='ok'"));
+  EXPECT_LT(with.scalar("SELECT SUM(steps) FROM results"),
+            plain_run.scalar("SELECT SUM(steps) FROM results"));
+}
+
 TEST(Branching, StudyFieldIsValidated) {
   json s = study(true);
   s["stages"][0]["branching"] = "yes";
@@ -335,6 +374,17 @@ TEST(Branching, StudyFieldIsValidated) {
   }
   EXPECT_TRUE(parse_study(study(true)).stages[0].bisection.branching);
   EXPECT_FALSE(parse_study(study(false)).stages[0].bisection.branching);
+  // branch_lo needs a trunk and a verify round whose lo probe it can branch.
+  json lone = study(true, 1, false);
+  lone["stages"][0]["branch_lo"] = true;
+  try {
+    parse_study(lone);
+    FAIL() << "accepted branch_lo without verify_bracket";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("stages[0].branch_lo: needs branching and verify_bracket"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

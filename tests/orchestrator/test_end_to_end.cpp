@@ -181,7 +181,7 @@ TEST(EndToEnd, KilledAndResumedEqualsUninterrupted) {
 
 // Bisection by branching against the same bisection with "branching": false, with the real
 // worker on about 100 droplets: the same bracket and phi_c, per-probe pressure and Z equal to
-// the last bit, and fewer simulated steps in all.
+// the last bit, and fewer simulated steps in all; with "branch_lo" fewer still.
 const char* kBranchStudy = R"({
   "name": "branch", "seed": 5,
   "base": {"scene": {"n": 100, "force_law": "emulsion_nonlinear", "material": "silicone_droplets",
@@ -262,6 +262,27 @@ TEST(EndToEnd, BranchingBisectionEqualsUnbranchedWithFewerSteps) {
     return q.int64(0);
   };
   EXPECT_LT(total_steps(a), total_steps(b));
+  // With branch_lo the lo probe branches too, from a mark under lo: the history is compressed
+  // once, and still every probe ends in the same bits.
+  std::string once = write("once.json", R"(, "branch_lo": true)");
+  ASSERT_EQ(run({jamlab(), "run", once, "--db", (dir / "once.db").string(), "--jobs", "2"},
+                dir / "once.log"),
+            0)
+      << slurp(dir / "once.log");
+  Db c(dir / "once.db");
+  EXPECT_EQ(bracket(c), bracket(b));
+  auto pc = probe_rows(c);
+  ASSERT_EQ(pc.size(), pb.size());
+  int branched_once = 0;
+  for (std::size_t i = 0; i < pc.size(); ++i) {
+    EXPECT_EQ(pc[i].phi, pb[i].phi);
+    EXPECT_EQ(pc[i].pressure, pb[i].pressure) << "phi " << pc[i].phi;
+    EXPECT_EQ(pc[i].z, pb[i].z) << "phi " << pc[i].phi;
+    EXPECT_EQ(pc[i].jammed, pb[i].jammed);
+    branched_once += pc[i].branched;
+  }
+  EXPECT_EQ(branched_once, static_cast<int>(pc.size()) - 1);  // all but the trunk
+  EXPECT_LT(total_steps(c), total_steps(a));
   // jamlab status reports the cost of each bisection.
   EXPECT_EQ(run({jamlab(), "status", "--db", (dir / "on.db").string()}, dir / "status"), 0);
   EXPECT_NE(slurp(dir / "status").find(fmt::format("cost: {} steps", total_steps(a))),
