@@ -14,7 +14,8 @@ it into a fresh database, plot it, and check from the database with the standard
   - the droplets' Z_c is within 0.3 of 6 at both rates;
   - tools/plot wrote rate_sweep (PNG and SVG) and listed it;
   - given the database twice (a study run in parts), tools/plot draws the same rate_sweep:
-    a history in both counts once.
+    a history in both counts once;
+  - tools/rate-sweep-table prints one row per system and rate, with each history's phi_c.
 
     check_rate_sweep.py --bin BUILD/bin --source SOURCE_DIR [--jobs K] [--keep DIR]
 """
@@ -24,7 +25,7 @@ import os
 import sqlite3
 import sys
 
-from plot_test_support import arguments, figure_problems, finish, plot, run_study
+from plot_test_support import arguments, figure_problems, finish, plot, run, run_study
 
 
 def system(spec):
@@ -112,6 +113,24 @@ def check_parts(args, work, db_path, single):
     return []
 
 
+def check_table(args, db_path, hs):
+    """tools/rate-sweep-table's rows against the bisections (one seed: phi_c is the history's)."""
+    proc = run([os.path.join(args.source, "tools", "rate-sweep-table"), "--db", db_path])
+    if proc.returncode != 0:
+        return [f"tools/rate-sweep-table failed: {proc.stdout}"]
+    rows = [line for line in proc.stdout.splitlines() if line.startswith("| ") and
+            not line.startswith("| rate")]
+    problems = []
+    if len(rows) != len(hs):
+        problems.append(f"tools/rate-sweep-table printed {len(rows)} rows for {len(hs)} histories:"
+                        f"\n{proc.stdout}")
+    printed = sorted(line.split("|")[3].split()[0] for line in rows)
+    want = sorted(f"{h['phi_c']:.4f}" for h in hs.values() if h["phi_c"] is not None)
+    if printed != want:
+        problems.append(f"tools/rate-sweep-table phi_c {printed}, the bisections' {want}")
+    return problems
+
+
 def main():
     args = arguments(__doc__.splitlines()[0])
     work, db_path = run_study(args, "rate-sweep-ci", "jamlab-rate-sweep-")
@@ -120,6 +139,7 @@ def main():
     out = os.path.join(work, "plots")
     problems += figure_problems(out, "rate_sweep", plot(args, db_path, out))
     problems += check_parts(args, work, db_path, out)
+    problems += check_table(args, db_path, histories(db))
     return finish(args, work, problems, "rate sweep measured, consistent and plotted")
 
 
