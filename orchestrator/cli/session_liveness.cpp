@@ -11,8 +11,7 @@ double heartbeat_age_s(const OpenSession& s) {
 }
 
 bool session_alive(const OpenSession& s) {
-  if (s.host == host_name()) return process_alive(s.pid, "jamlab");
-  return heartbeat_age_s(s) < kStaleSessionS;
+  return orchestrator_alive(s.host, s.pid, heartbeat_age_s(s), host_name(), kStaleSessionS);
 }
 
 }  // namespace jamlab::orch

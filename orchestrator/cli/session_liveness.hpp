@@ -1,7 +1,6 @@
 #pragma once
 // Whether the orchestrator a session row names is still running, by the scheduler's own test
-// (Scheduler::session_alive): on this host its pid must still be a jamlab; on another host
-// its heartbeat (every 5 s) must be younger than kStaleSessionS.
+// (orchestrator_alive, sched/scheduler.hpp) with this host's name and kStaleSessionS.
 #include "store/status_queries.hpp"
 
 namespace jamlab::orch {

@@ -34,9 +34,15 @@ void Scheduler::register_study() {
   controllers_ = make_controllers(ctx_);
 }
 
+bool orchestrator_alive(const std::string& host, std::int64_t pid, double heartbeat_age_s,
+                        const std::string& this_host, double stale_after_s) {
+  if (host == this_host) return process_alive(pid, "jamlab");
+  return heartbeat_age_s < stale_after_s;
+}
+
 bool Scheduler::session_alive(const SessionRow& s) {
-  if (s.host == opt_.host) return process_alive(s.pid, "jamlab");
-  return now() - parse_iso(s.heartbeat_at) < opt_.stale_after_s;
+  return orchestrator_alive(s.host, s.pid, now() - parse_iso(s.heartbeat_at), opt_.host,
+                            opt_.stale_after_s);
 }
 
 void Scheduler::open_session() {

@@ -26,6 +26,12 @@ namespace jamlab::orch {
 // A session on another host whose heartbeat is older than this [s] is taken as dead.
 inline constexpr double kStaleSessionS = 60;
 
+// Whether the orchestrator of a session row still runs, the one test the scheduler (before it
+// takes a database over) and the commands (before they migrate one) share: on this host its
+// pid must still be a jamlab; on another its heartbeat must be younger than stale_after_s.
+bool orchestrator_alive(const std::string& host, std::int64_t pid, double heartbeat_age_s,
+                        const std::string& this_host, double stale_after_s);
+
 struct SchedulerOptions {
   int slots = 1;                   // workers at once (--jobs)
   std::filesystem::path runs_dir;  // attempt directories live below
