@@ -50,6 +50,19 @@ def connect(path):
     return db
 
 
+def load_parts(paths, study=None):
+    """[(db, histories)] for a study run into several databases, each opened read only;
+    histories only of `study` when given."""
+    parts = []
+    for path in paths:
+        db = connect(path)
+        histories = load_histories(db)
+        if study:
+            histories = [h for h in histories if h.study == study]
+        parts.append((db, histories))
+    return parts
+
+
 def _label(row):
     system = row["system"] or row["label"]
     rate = row["rate"]

@@ -16,6 +16,7 @@ class HistoryInfo:
     n: int
     rate_dimensionless: float | None  # gamma t_ref / (2R) at the packing nearest phi_c
     t_ref: float | None
+    db: object = None    # the database the history was read from
 
 
 @dataclass
@@ -72,7 +73,8 @@ def describe(db, histories):
             except (TypeError, ValueError):
                 pass
         infos.append(HistoryInfo(h, spec, system_of(scene), friction_of(scene),
-                                 int(scene.get("seed", 0)), int(scene.get("n", 0)), rate, t_ref))
+                                 int(scene.get("seed", 0)), int(scene.get("n", 0)), rate, t_ref,
+                                 db))
     return infos
 
 
