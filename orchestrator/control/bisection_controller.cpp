@@ -25,7 +25,7 @@ std::vector<BisectionController::Row> BisectionController::load(Store& store, st
 }
 
 nlohmann::json BisectionController::trunk_spec(const Row& row) const {
-  return orch::trunk_spec(row.history_spec, params_.lo, params_.hi, stage_.bisection.branch_lo);
+  return orch::trunk_spec(row.history_spec, stage_.bisection);
 }
 
 nlohmann::json BisectionController::probe_spec(Store& store, const Row& row, double phi,

@@ -49,8 +49,7 @@ void ScalingController::reconcile(Store& store) {
 std::optional<nlohmann::json> ScalingController::trunk_of(const BisectedHistory& h) const {
   const Stage* bis = ctx_.study->stage(stage_.scaling.bisection);
   if (!bis || !bis->bisection.branching) return std::nullopt;
-  return trunk_spec(probe_history(*bis, h.spec), bis->bisection.lo, bis->bisection.hi,
-                    bis->bisection.branch_lo);
+  return trunk_spec(probe_history(*bis, h.spec), bis->bisection);
 }
 
 void ScalingController::add_packing(Store& store, std::int64_t stage_id, const BisectedHistory& h,

@@ -18,10 +18,9 @@ std::vector<double> branch_marks(double lo, double hi, bool below_lo) {
   return marks;
 }
 
-nlohmann::json trunk_spec(const nlohmann::json& probe_history_spec, double lo, double hi,
-                          bool below_lo) {
-  nlohmann::json j = job_at_phi(probe_history_spec, round_phi(hi));
-  std::vector<double> marks = branch_marks(lo, hi, below_lo);
+nlohmann::json trunk_spec(const nlohmann::json& probe_history_spec, const BisectionStage& b) {
+  nlohmann::json j = job_at_phi(probe_history_spec, round_phi(b.hi));
+  std::vector<double> marks = branch_marks(b.lo, b.hi, b.branch_lo);
   if (auto old = get_dotted(j, "protocol.checkpoint_phi"); old && old->is_array())
     for (const auto& m : *old)
       if (m.is_number()) marks.push_back(m.get<double>());

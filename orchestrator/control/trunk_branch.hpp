@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "store/store.hpp"
+#include "study/study.hpp"
 
 namespace jamlab::orch {
 
@@ -20,10 +21,10 @@ namespace jamlab::orch {
 inline constexpr int kBranchMarks = 32;
 std::vector<double> branch_marks(double lo, double hi, bool below_lo = false);
 
-// The trunk of a history whose probes run `probe_history_spec` (probe_history), bracketed by
-// [lo, hi]; canonical, so its hash finds the job.
-nlohmann::json trunk_spec(const nlohmann::json& probe_history_spec, double lo, double hi,
-                          bool below_lo = false);
+// The trunk of a history whose probes run `probe_history_spec` (probe_history) in bisection
+// stage `b` (its bracket, and branch_lo); canonical, so its hash finds the job. The bisection
+// and the scaling stage after it both find the trunk through here, so they cannot disagree.
+nlohmann::json trunk_spec(const nlohmann::json& probe_history_spec, const BisectionStage& b);
 
 struct TrunkBranch {
   std::optional<nlohmann::json> start;  // protocol.start of the branched job; none: scratch
