@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <set>
 
+#include "study/job_builder.hpp"
 #include "study/study_parser.hpp"
 #include "test_support.hpp"
+#include "util/json_path.hpp"
 
 namespace jamlab::orch {
 namespace {
@@ -46,10 +49,49 @@ TEST(StudyValidation, ValidStudyParses) {
 }
 
 TEST(StudyValidation, ShippedStudiesAreValid) {
-  for (const auto& e : std::filesystem::directory_iterator(test::source_dir() / "studies"))
+  int checked = 0;
+  for (const auto& e :
+       std::filesystem::recursive_directory_iterator(test::source_dir() / "studies"))
     if (e.path().extension() == ".json") {
       EXPECT_NO_THROW(load_study(e.path())) << e.path();
+      ++checked;
     }
+  EXPECT_GE(checked, 8);  // studies/ and studies/zhang-makse-2005/
+}
+
+// Every history of a bisection stage, by its job spec with protocol.relax.method removed.
+std::multiset<std::string> specs_without_method(const Study& s, const std::string& stage_name) {
+  std::multiset<std::string> out;
+  for (const Stage& st : s.stages)
+    if (st.name == stage_name)
+      for (const json& combo : st.combinations) {
+        json spec = make_history(s, combo).spec;
+        erase_dotted(spec, "protocol.relax.method");
+        out.insert(spec.dump());
+      }
+  return out;
+}
+
+// table1-damped-md.json and emulsion-methods.json pin the emulsion seeds to those table1.json
+// derives, so that both methods relax the same packings and share jobs with table1.json. An
+// edit to table1.json's emulsion cases changes its derived seeds and breaks the pairing.
+TEST(StudyValidation, MethodStudiesRelaxTable1sPackings) {
+  const auto dir = test::source_dir() / "studies" / "zhang-makse-2005";
+  const Study fire = load_study(dir / "table1.json");
+  const Study md = load_study(dir / "table1-damped-md.json");
+  const Study both = load_study(dir / "emulsion-methods.json");
+  const auto want = specs_without_method(fire, "phi_c_emulsion");
+  ASSERT_EQ(want.size(), 2u);
+  EXPECT_EQ(specs_without_method(md, "phi_c_emulsion"), want);
+  EXPECT_EQ(specs_without_method(both, "phi_c_emulsion_fire"), want);
+  EXPECT_EQ(specs_without_method(both, "phi_c_emulsion_md"), want);
+  for (const Stage& st : md.stages)
+    for (const json& combo : st.combinations) {
+      const auto method = get_dotted(make_history(md, combo).spec, "protocol.relax.method");
+      EXPECT_TRUE(!method || *method == "damped_md") << st.name << ": " << method->dump();
+    }
+  for (const char* granular : {"phi_c_mu0.3", "phi_c_muinf"})
+    EXPECT_EQ(specs_without_method(md, granular), specs_without_method(fire, granular)) << granular;
 }
 
 TEST(StudyValidation, SlurmOptions) {
