@@ -25,6 +25,7 @@ class History:
     version: int
     label: str          # short legend label, e.g. "Granular, mu=0.3, 20 m/s"
     params: dict
+    spec: dict           # the history's job spec without phi (histories.spec)
     material: str        # scene.material (or force_law) of the history's jobs
     phi_c: float | None  # bisection's phi_c
     packings: list       # every done job of the history (probes and scaling), by phi
@@ -86,7 +87,8 @@ def load_histories(db):
             label += f" (v{row['version']})"
         histories.append(History(
             id=hid, study=row["study"], version=row["version"], label=label,
-            params=json.loads(row["params"]), material=_material(row["spec"]), phi_c=row["phi_c"],
+            params=json.loads(row["params"]), spec=json.loads(row["spec"]),
+            material=_material(row["spec"]), phi_c=row["phi_c"],
             packings=_packings(db, hid), fits=_fits(db, hid), probes=_probes(db, hid)))
     return histories
 

@@ -11,6 +11,7 @@ import tempfile
 from . import paper
 from .common import Output
 from .isostatic import ensemble_fit
+from .methods import compare as compare_methods
 from .seeds import describe as describe_histories
 from .seeds import system_of
 
@@ -33,6 +34,8 @@ CAPTIONS = {
     "rate_sweep": "phi_c and Z_c against the compression rate",
     "friction_sweep": "phi_c and Z_c against friction",
     "finite_size": "phi_c and the jamming window against N",
+    "relaxation_methods": "FIRE against damped MD on the same compressed packings: phi_c "
+                          "against the bisection's cost, and pressure and Z at the same phi",
 }
 # Digits Table I prints: a value is read as +- half its last digit.
 PAPER_RESOLUTION = {"phi_c": 0.0005, "z_c": 0.005, "alpha": 0.005, "beta": 0.005}
@@ -113,6 +116,34 @@ def table_one(db, study):
     return "\n".join(out), count
 
 
+def methods_table(db, histories):
+    """Histories relaxed both ways (FIRE and damped MD, the same packings): each method's
+    answer and cost, then FIRE - MD; empty when the database has no such pair."""
+    found = compare_methods(db, histories)
+    if not found:
+        return ""
+    out = ["<table><tr><th>history</th><th>relax</th><th>phi_c</th><th>Z_c</th><th>alpha</th>"
+           "<th>beta</th><th>jobs</th><th>steps</th><th>worker time [min]</th>"
+           "<th>not converged</th></tr>"]
+    for c in found:
+        for method, r in c.results.items():
+            out.append(f"<tr><td>{html.escape(c.scene)}</td><td>{method}</td>"
+                       f"<td>{_fmt(r.phi_c, 4, r.half_width)}</td><td>{_fmt(r.z_c, 2)}</td>"
+                       f"<td>{_fmt(r.alpha, 2)}</td><td>{_fmt(r.beta, 2)}</td><td>{r.jobs}</td>"
+                       f"<td>{r.steps:,}</td><td>{r.worker_s / 60:.1f}</td>"
+                       f"<td{' class=off' if r.not_converged else ''}>{r.not_converged}</td></tr>")
+        diffs = "".join(
+            "<td>-</td>" if d is None else f"<td>{d:+.{digits}f}</td>"
+            for d, digits in ((c.difference("phi_c"), 4), (c.difference("z_c"), 2),
+                              (c.difference("alpha"), 2), (c.difference("beta"), 2)))
+        md, fire = c.results.get("damped_md"), c.results.get("fire")
+        ratio = fire.worker_s / md.worker_s if md and fire and md.worker_s > 0 else None
+        out.append(f"<tr><td>{html.escape(c.scene)}</td><td>FIRE - MD</td>{diffs}<td></td><td></td>"
+                   f"<td>{'-' if ratio is None else f'{ratio:.2f}x'}</td><td></td></tr>")
+    out.append("</table>")
+    return "\n".join(out)
+
+
 def verdicts(db, study):
     where = "WHERE study = ?" if study else ""
     rows = db.execute(f"SELECT label, study, version, fit_quality, fit_causes, contradictions "
@@ -161,6 +192,7 @@ def provenance(db, study):
 def figures(db, histories, fit_mode):
     """Every figure tools/plot draws, as (name, PNG bytes)."""
     from .finite_size import plot_finite_size
+    from .methods import plot_methods
     from .forces import plot_forces, plot_forces_pooled, plot_participation
     from .scaling import plot_pressure_natural, plot_scaling
     from .seed_scaling import plot_seed_scaling
@@ -183,6 +215,7 @@ def figures(db, histories, fit_mode):
             plot_contact_numbers(out, db, histories)
             plot_rate_sweep(out, [(db, histories)])
             plot_friction_sweep(out, [(db, histories)])
+            plot_methods(out, db, histories)
         plot_finite_size(out, db)
         result = []
         for path in out.files:
@@ -233,8 +266,15 @@ def write_report(db_path, out_path, study=None, fit_mode="free"):
              "a &#x2717; marks a deviation beyond twice the combined uncertainty of the seeds and "
              "the paper's printed digits. window: the jamming window, &lt; where it is below the "
              "resolution of the probes (docs/statistics.md).</p>", t1,
-             "<h2>Fits and contradictions, per history</h2>", verdicts(db, study),
-             "<h2>Figures</h2>"]
+             "<h2>Fits and contradictions, per history</h2>", verdicts(db, study)]
+    methods = methods_table(db, histories)
+    if methods:
+        parts += ["<h2>FIRE against damped MD</h2><p>Histories that differ only in the "
+                  "relaxation method relax the same compressed packings: phi_c from the bisection "
+                  "(&plusmn; half its bracket), Z_c, alpha and beta from the free fit, and what each "
+                  "cost; the last row of each pair is FIRE - damped MD, and FIRE's worker time as a "
+                  "share of MD's.</p>", methods]
+    parts.append("<h2>Figures</h2>")
     for name, png in figs:
         caption = CAPTIONS.get(name, name.replace("_", " "))
         data = base64.b64encode(png).decode("ascii")

@@ -1,10 +1,14 @@
 """FIRE against damped MD on the same packings (studies/relaxation-methods.json, docs/plots.md).
 
-Two histories are a pair when their overrides differ only in protocol.relax.method: with
-scene.seed pinned they compress the same packings, so what differs is the relaxation alone.
+Two histories are a pair when their job specs differ only in protocol.relax.method, in one
+study or in two run into the same database (table1.json and table1-damped-md.json): with the
+same scene.seed they compress the same packings, so what differs is the relaxation alone.
 Panel 1 is speed against accuracy for phi_c: the bisection's relaxation steps against its
 bracket; panels 2 and 3 compare pressure and Z of the probes both methods ran at the same
-phi."""
+phi.
+
+`compare` gives the same pairs as numbers, for the reports (tools/reproduction --methods and the
+HTML report): each method's phi_c, fit and cost, and the difference FIRE - damped MD."""
 import json
 from dataclasses import dataclass
 
@@ -23,13 +27,16 @@ class Pair:
 
 
 def pairs(histories):
-    """Histories grouped by every override but the relaxation method; only groups with both
-    methods."""
+    """Histories grouped by their job spec without the relaxation method; only groups with
+    both methods. The spec, not the overrides, decides: a study that pins scene.seed to the
+    seed another derives has different overrides for the same packings."""
     groups = {}
     for h in histories:
-        method = h.params.get(METHOD, DEFAULT_METHOD)
-        rest = {k: v for k, v in h.params.items() if k != METHOD}
-        key = (h.study, h.version, json.dumps(rest, sort_keys=True))
+        relax = h.spec.get("protocol", {}).get("relax", {})
+        method = relax.get("method", DEFAULT_METHOD)
+        rest = json.loads(json.dumps(h.spec))
+        rest.get("protocol", {}).get("relax", {}).pop("method", None)
+        key = json.dumps(rest, sort_keys=True)
         groups.setdefault(key, Pair(h.label, {}))
         groups[key].histories[method] = h
     return [g for g in groups.values() if len(g.histories) > 1]
@@ -98,3 +105,52 @@ def plot_methods(out, db, histories):
     fig.suptitle("Relaxation at constant volume: FIRE against damped MD", fontsize=10)
     out.save(fig, "relaxation_methods", rect=(0, 0, 1, 0.95))
     return found
+
+
+@dataclass
+class MethodResult:
+    """One history's answer and what it cost: phi_c with its bracket, the free fit, and the
+    jobs, steps and worker time of every job the history used."""
+    phi_c: float | None
+    half_width: float | None
+    z_c: float | None
+    alpha: float | None
+    beta: float | None
+    jobs: int
+    steps: int
+    worker_s: float
+    not_converged: int
+
+
+@dataclass
+class Comparison:
+    scene: str        # the histories' label and seed
+    results: dict     # method -> MethodResult
+
+    def difference(self, name):
+        """FIRE - damped MD of one MethodResult field, or None."""
+        fire, md = self.results.get("fire"), self.results.get("damped_md")
+        a, b = (getattr(fire, name, None), getattr(md, name, None))
+        return None if a is None or b is None else a - b
+
+
+def _result(db, h):
+    below, above = bracket_packings(h)
+    half = 0.5 * (above.phi - below.phi) if below and above else None
+    fit = h.fits.get("free", {})
+    jobs, steps, worker_s, capped = db.execute(
+        "SELECT COUNT(*), COALESCE(SUM(r.steps), 0), COALESCE(SUM(r.wall_time), 0),"
+        " COALESCE(SUM(r.status = 'not_converged'), 0) FROM results r"
+        " WHERE r.job_id IN (SELECT job_id FROM job_uses WHERE history_id = ?)", (h.id,)).fetchone()
+    return MethodResult(h.phi_c, half, fit.get("z_c"), fit.get("alpha"), fit.get("beta"), jobs,
+                        steps, worker_s, capped)
+
+
+def compare(db, histories):
+    """[Comparison] for every pair of histories that differ only in the relaxation method."""
+    out = []
+    for p in pairs(histories):
+        h = next(iter(p.histories.values()))
+        out.append(Comparison(f"{p.scene}, seed {h.spec.get('scene', {}).get('seed')}",
+                              {m: _result(db, h) for m, h in sorted(p.histories.items())}))
+    return out
