@@ -94,6 +94,42 @@ TEST(StudyValidation, MethodStudiesRelaxTable1sPackings) {
     EXPECT_EQ(specs_without_method(md, granular), specs_without_method(fire, granular)) << granular;
 }
 
+const Stage& stage_named(const Study& s, const std::string& name) {
+  for (const Stage& st : s.stages)
+    if (st.name == name) return st;
+  throw std::runtime_error(s.name + " has no stage " + name);
+}
+
+// A stage's JSON without the names that only place it in its study.
+json stage_body(const Stage& st) {
+  json j = st.spec;
+  j.erase("name");
+  j.erase("bisection");
+  return j;
+}
+
+// The paper's granular studies at N = 10000 say they share every job with table1.json: the
+// same history specs, and bisection and scaling stages that ask for the same probes and points.
+TEST(StudyValidation, GranularStudiesAreTable1sRows) {
+  const auto dir = test::source_dir() / "studies" / "zhang-makse-2005";
+  const Study table = load_study(dir / "table1.json");
+  for (const auto& [file, suffix] :
+       {std::pair{"granular-mu0.3.json", "mu0.3"}, std::pair{"granular-mu-inf.json", "muinf"}}) {
+    const Study s = load_study(dir / file);
+    EXPECT_EQ(s.seed, table.seed) << file;
+    EXPECT_EQ(s.base, table.base) << file;
+    EXPECT_EQ(specs_without_method(s, "phi_c"),
+              specs_without_method(table, std::string("phi_c_") + suffix))
+        << file;
+    EXPECT_EQ(stage_body(stage_named(s, "phi_c")),
+              stage_body(stage_named(table, std::string("phi_c_") + suffix)))
+        << file;
+    EXPECT_EQ(stage_body(stage_named(s, "scaling")),
+              stage_body(stage_named(table, std::string("scaling_") + suffix)))
+        << file;
+  }
+}
+
 TEST(StudyValidation, SlurmOptions) {
   json s = valid();
   s["execution"]["slurm"] = {{"partition", "short"}, {"time_limit", "2:00:00"},
