@@ -128,6 +128,14 @@ TEST(StudyValidation, GranularStudiesAreTable1sRows) {
               stage_body(stage_named(table, std::string("scaling_") + suffix)))
         << file;
   }
+  // The three-seed file pins, among its seeds, the one table1.json derives for each rate.
+  const Study seeds = load_study(dir / "granular-mu0.3-seeds.json");
+  const auto three = specs_without_method(seeds, "phi_c");
+  EXPECT_EQ(three.size(), 12u);
+  for (const std::string& spec : specs_without_method(table, "phi_c_mu0.3"))
+    EXPECT_EQ(three.count(spec), 1u) << spec;
+  EXPECT_EQ(stage_body(stage_named(seeds, "scaling")),
+            stage_body(stage_named(table, "scaling_mu0.3")));
 }
 
 TEST(StudyValidation, SlurmOptions) {
