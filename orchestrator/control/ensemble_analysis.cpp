@@ -35,7 +35,7 @@ void assess_history(AnalysisStore& as, const HistoryEstimate& h, const std::vect
     if (r.mode == "fixed") fixed = r.fit;
     if (points.empty()) points = r.points;
   }
-  FitQuality q = assess_fits(free, fixed, h.lo, h.hi, on_bound);
+  FitQuality q = assess_fits(free, fixed, h.lo, h.hi, on_bound, as.unsettled(h.id));
   const double phi_c = h.phi_c.value_or(h.lo);
   for (const auto& r : rows) {
     FitAssessment a;
@@ -57,7 +57,7 @@ void assess_history(AnalysisStore& as, const HistoryEstimate& h, const std::vect
 
 // What an ensemble row computes, named in its fingerprint: a row another version of the
 // analysis wrote (older binaries wrote none, and no pooled free fit) is recomputed.
-constexpr const char* kEnsembleAnalysis = "pooled-both-forms;";
+constexpr const char* kEnsembleAnalysis = "pooled-both-forms;unsettled;";
 
 std::string fingerprint(const std::vector<HistoryEstimate>& members, AnalysisStore& as,
                         const std::map<std::int64_t, std::vector<FitRow>>& fits_of,
@@ -115,7 +115,7 @@ void add_members(EnsembleRow& e, const std::vector<HistoryEstimate>& members,
 // Pooled scaling in both forms, each resampled over seeds and then packings, and the verdict
 // on the pair (logic/pooled_fit.hpp).
 void pooled_fit(EnsembleRow& e, const std::vector<HistoryEstimate>& members,
-                const std::vector<std::vector<FitRow>>& fits) {
+                const std::vector<std::vector<FitRow>>& fits, AnalysisStore& as) {
   if (!e.phi_c_mean) return;
   std::vector<SeedPackings> seeds;
   for (std::size_t i = 0; i < members.size(); ++i) {
@@ -132,10 +132,21 @@ void pooled_fit(EnsembleRow& e, const std::vector<HistoryEstimate>& members,
   e.fit_status = p->fixed.ok ? "ok" : "failed", e.fit_message = p->fixed.message;
   e.free_fit_status = p->free.ok ? "ok" : "failed", e.free_fit_message = p->free.message;
   e.fit_bracket = std::make_pair(p->lo, p->hi);
-  e.fit_quality = !p->fixed.ok && !p->free.ok  ? "failed"
-                  : p->quality.ill_conditioned ? "ill-conditioned"
-                                               : "consistent";
-  e.fit_causes = p->quality.causes;
+  // The pooled fit rests on every seed's packings: a seed cut off by relax.max_steps
+  // unsettles it as it does its own.
+  int unsettled = 0;
+  for (const auto& h : members) unsettled += h.phi_c && as.unsettled(h.id).any();
+  std::string causes = p->quality.causes;
+  if (unsettled > 0)
+    causes += (causes.empty() ? "" : "; ") +
+              fmt::format(
+                  "{} of {} seeds rest on packings stopped at relax.max_steps "
+                  "unconverged (see per history)",
+                  unsettled, members.size());
+  e.fit_quality = !p->fixed.ok && !p->free.ok                   ? "failed"
+                  : p->quality.ill_conditioned || unsettled > 0 ? "ill-conditioned"
+                                                                : "consistent";
+  e.fit_causes = causes;
   if (p->fixed.ok)
     e.boot = bootstrap_fit(
         p->groups, [pc](const auto& pts) { return fit_scaling(pts, pc, pc); }, kBootstrapReplicates,
@@ -172,7 +183,7 @@ void update_ensemble(AnalysisStore& as, const Stage& stage, std::int64_t stage_i
     e.phi_half = w.phi_half, e.phi_half_se = w.phi_half_se, e.phi_half_ci68 = w.phi_half_ci68;
     e.window_width = w.width, e.window_unresolved = w.unresolved;
   }
-  pooled_fit(e, members, fits);
+  pooled_fit(e, members, fits, as);
   as.upsert_ensemble(e);
 }
 

@@ -26,10 +26,30 @@ void errors_exceed_values(const ScalingFit& f, const char* mode, std::vector<std
 
 }  // namespace
 
+std::string unsettled_causes(const Unsettled& u) {
+  std::string out;
+  if (u.points > 0)
+    out = fmt::format(
+        "{} of {} fit points stopped at relax.max_steps unconverged: their pressures had not "
+        "settled",
+        u.points, u.of);
+  if (!u.bracket.empty()) {
+    std::string phis;
+    for (double phi : u.bracket) phis += (phis.empty() ? "" : ", ") + fmt::format("{:.5f}", phi);
+    out += (out.empty() ? "" : "; ") +
+           fmt::format(
+               "the bracket end{} at phi = {} stopped at relax.max_steps unconverged: "
+               "phi_c depends on that cap",
+               u.bracket.size() > 1 ? "s" : "", phis);
+  }
+  return out;
+}
+
 FitQuality assess_fits(const std::optional<ScalingFit>& free,
                        const std::optional<ScalingFit>& fixed, double bracket_lo, double bracket_hi,
-                       bool on_bound) {
+                       bool on_bound, const Unsettled& unsettled) {
   std::vector<std::string> causes;
+  if (unsettled.any()) add(causes, unsettled_causes(unsettled));
   bool have_free = free && free->ok, have_fixed = fixed && fixed->ok;
   if (free && !free->ok) add(causes, "free fit failed: " + free->message);
   if (fixed && !fixed->ok) add(causes, "fixed fit failed: " + fixed->message);

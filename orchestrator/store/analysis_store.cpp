@@ -108,6 +108,25 @@ std::vector<FitRow> AnalysisStore::fits(std::int64_t history_id) {
   return out;
 }
 
+Unsettled AnalysisStore::unsettled(std::int64_t history_id) {
+  Unsettled u;
+  Statement pts(db_,
+                "SELECT COUNT(*), COALESCE(SUM(r.status = 'not_converged'), 0)"
+                " FROM fits f, json_each(f.points) p"
+                " LEFT JOIN results r ON r.job_id = json_extract(p.value, '$[3]')"
+                " WHERE f.history_id=? AND f.mode='fixed'");
+  pts.bind(1, history_id);
+  if (pts.step()) u.of = static_cast<int>(pts.int64(0)), u.points = static_cast<int>(pts.int64(1));
+  Statement ends(db_,
+                 "SELECT DISTINCT p.phi FROM bisection_probes p JOIN bisections b"
+                 " ON b.id=p.bisection_id JOIN results r ON r.job_id=p.job_id"
+                 " WHERE b.history_id=? AND r.status='not_converged'"
+                 " AND (abs(p.phi - b.lo) < 1e-12 OR abs(p.phi - b.hi) < 1e-12) ORDER BY p.phi");
+  ends.bind(1, history_id);
+  while (ends.step()) u.bracket.push_back(ends.real(0));
+  return u;
+}
+
 void AnalysisStore::set_fit_assessment(std::int64_t history_id, const std::string& mode,
                                        const FitAssessment& a) {
   const BootstrapFit& b = a.boot;

@@ -11,6 +11,7 @@
 
 #include "db/db.hpp"
 #include "logic/fit_bootstrap.hpp"
+#include "logic/fit_quality.hpp"
 #include "logic/power_law_fit.hpp"
 
 namespace jamlab::orch {
@@ -89,6 +90,9 @@ class AnalysisStore {
   };
   std::vector<ScalingResult> scaling_results(std::int64_t history_id);
   std::vector<FitRow> fits(std::int64_t history_id);
+  // The history's packings cut off by relax.max_steps that its verdict must name: the points
+  // of its fit (the fixed form's, which the free form shares) and its bracket's end probes.
+  Unsettled unsettled(std::int64_t history_id);
   void set_fit_assessment(std::int64_t history_id, const std::string& mode, const FitAssessment& a);
   std::optional<std::string> ensemble_fingerprint(std::int64_t stage_id, const std::string& key);
   void upsert_ensemble(const EnsembleRow& e);

@@ -330,6 +330,51 @@ TEST(Scheduler, SeedsFormOneEnsembleWithAnErrorBar) {
   EXPECT_EQ(h.scalar("SELECT phi_c_free IS NOT NULL FROM ensembles"), 1);
 }
 
+// Packings within 0.004 of the planted phi_c = 0.60 stop at relax.max_steps unconverged, as
+// FIRE's and damped MD's do near phi_c at N = 10000: the per-history and pooled verdicts must
+// say that the fits, and the bracket, rest on them.
+FakeOutcome capped_near_phi_c(const json& j, int attempt) {
+  auto o = seed_dependent(j, attempt);
+  const double phi = j["protocol"]["phi"];
+  const double pc = 0.597 + 0.003 * (j["scene"]["seed"].get<int>() - 1);
+  if (std::fabs(phi - pc) < 0.004) (*o.result)["status"] = "not_converged";
+  return o;
+}
+
+TEST(Scheduler, VerdictsNamePackingsCutOffByTheCap) {
+  json s = test::small_study();
+  s["base"]["scene"]["force_law"] = "hertz_mindlin";
+  s["stages"][0].erase("axes");
+  s["stages"][0]["seeds"] = 2;
+  s["stages"][0]["tolerance"] = 0.001;
+  s["stages"][0]["max_probes"] = 12;
+  Harness h(s);
+  FakeExecutor exec(capped_near_phi_c);
+  h.run(exec);
+  ASSERT_EQ(h.scalar("SELECT COUNT(*) FROM v_phi_c WHERE status='converged'"), 2);
+  // The oracle: the fixed fit's points that the database holds as not_converged.
+  const auto capped = h.scalar(
+      "SELECT COUNT(*) FROM fits f, json_each(f.points) p JOIN results r"
+      " ON r.job_id = json_extract(p.value, '$[3]') WHERE f.mode = 'fixed'"
+      " AND r.status = 'not_converged'");
+  EXPECT_GT(capped, 0);
+  Statement f(*h.db, "SELECT quality, COALESCE(quality_causes, '') FROM fits");
+  int rows = 0;
+  while (f.step()) {
+    ++rows;
+    EXPECT_EQ(f.text(0), "ill-conditioned");
+    EXPECT_NE(f.text(1).find("fit points stopped at relax.max_steps"), std::string::npos)
+        << f.text(1);
+    EXPECT_NE(f.text(1).find("phi_c depends on that cap"), std::string::npos) << f.text(1);
+  }
+  EXPECT_EQ(rows, 4);  // two seeds, two forms
+  EXPECT_EQ(h.text("SELECT fit_quality FROM v_ensembles"), "ill-conditioned");
+  EXPECT_NE(h.text("SELECT fit_causes FROM v_ensembles")
+                .find("2 of 2 seeds rest on packings stopped at relax.max_steps"),
+            std::string::npos)
+      << h.text("SELECT fit_causes FROM v_ensembles");
+}
+
 // An ensemble's id is a foreign key in v_phi_c: it must not depend on which history finishes
 // first, or a study killed and resumed differs from one run straight through.
 TEST(Scheduler, EnsembleIdsFollowTheirKeysNotWhoFinishesFirst) {

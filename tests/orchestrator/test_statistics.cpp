@@ -113,6 +113,24 @@ TEST(FitQuality, EachCauseIsNamed) {
   (void)fixed_bad;
 }
 
+// Consistent fits that rest on packings cut off by relax.max_steps are not to be quoted: the
+// verdict names how many points, and which bracket end, the cap decided.
+TEST(FitQuality, PackingsCutOffByTheCapAreNamed) {
+  const auto free = fit_of(0.6401, 1e-4, 6.0, 0.05, 1.3, 0.05);
+  const auto fixed = fit_of(0.64, 0, 6.02, 0.05, 1.32, 0.05);
+  EXPECT_FALSE(assess_fits(free, fixed, 0.639, 0.641, false, Unsettled{}).ill_conditioned);
+  const auto points = assess_fits(free, fixed, 0.639, 0.641, false, Unsettled{3, 13, {}});
+  EXPECT_TRUE(points.ill_conditioned);
+  EXPECT_NE(points.causes.find("3 of 13 fit points stopped at relax.max_steps"), std::string::npos)
+      << points.causes;
+  EXPECT_EQ(points.causes.find("bracket"), std::string::npos) << points.causes;
+  const auto ends = assess_fits(free, fixed, 0.639, 0.641, false, Unsettled{0, 13, {0.639, 0.641}});
+  EXPECT_TRUE(ends.ill_conditioned);
+  EXPECT_NE(ends.causes.find("bracket ends at phi = 0.63900, 0.64100"), std::string::npos)
+      << ends.causes;
+  EXPECT_EQ(ends.causes.find("fit points"), std::string::npos) << ends.causes;
+}
+
 std::vector<ScalingPoint> power_law_points(double phi_c, double alpha, double noise,
                                            std::mt19937_64& rng) {
   std::normal_distribution<double> n(0, 1);
