@@ -9,6 +9,7 @@ phi.
 
 `compare` gives the same pairs as numbers, for the reports (tools/reproduction --methods and the
 HTML report): each method's phi_c, fit and cost, and the difference FIRE - damped MD."""
+import copy
 import json
 from dataclasses import dataclass
 
@@ -32,10 +33,8 @@ def pairs(histories):
     seed another derives has different overrides for the same packings."""
     groups = {}
     for h in histories:
-        relax = h.spec.get("protocol", {}).get("relax", {})
-        method = relax.get("method", DEFAULT_METHOD)
-        rest = json.loads(json.dumps(h.spec))
-        rest.get("protocol", {}).get("relax", {}).pop("method", None)
+        rest = copy.deepcopy(h.spec)
+        method = rest.get("protocol", {}).get("relax", {}).pop("method", DEFAULT_METHOD)
         key = json.dumps(rest, sort_keys=True)
         groups.setdefault(key, Pair(h.label, {}))
         groups[key].histories[method] = h
@@ -150,7 +149,7 @@ def compare(db, histories):
     """[Comparison] for every pair of histories that differ only in the relaxation method."""
     out = []
     for p in pairs(histories):
-        h = next(iter(p.histories.values()))
-        out.append(Comparison(f"{p.scene}, seed {h.spec.get('scene', {}).get('seed')}",
+        seed = next(iter(p.histories.values())).spec.get("scene", {}).get("seed")
+        out.append(Comparison(f"{p.scene}, seed {seed}",
                               {m: _result(db, h) for m, h in sorted(p.histories.items())}))
     return out
