@@ -80,6 +80,24 @@ void relax(benchmark::State& state, const Scene& scene, Law (*make)(const SceneS
   state.counters["threads"] = threads;
 }
 
+// One neighbour-list build of the scene's packing (cell list, then each row sorted): relaxed
+// packings rebuild every few hundred to thousand steps, FIRE's more often than damped MD's.
+void list_build(benchmark::State& state, const Scene& scene) {
+  JobSpec spec;
+  System sys = prepared(scene, cache_dir(), &spec);
+  double mean_r = 0;
+  for (double r : sys.particles.radius) mean_r += r;
+  sys.list.set_skin(spec.protocol.skin * 2 * mean_r / sys.particles.size());
+  for (auto _ : state) {
+    sys.list.build(sys.particles, sys.box);
+    benchmark::DoNotOptimize(sys.list.neighbour.data());
+  }
+  const double n = static_cast<double>(sys.particles.size());
+  state.counters["particles_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * n, benchmark::Counter::kIsRate);
+  state.counters["pairs_per_particle"] = static_cast<double>(sys.list.pairs()) / n;
+}
+
 HertzFrictionless frictionless(const SceneSpec& s) {
   HertzFrictionless h;
   h.kn = make_hertz_normal(s).kn;
@@ -108,6 +126,11 @@ void register_all() {
     add(glass_beads(n, 0.3, 0.64), &make_hertz_mindlin<true>, 1);
   // Threads where a step is long enough to hide the fork, join and barriers.
   add(glass_beads(100000, 0.3, 0.64), &make_hertz_mindlin<true>, 2);
+  for (const Scene& scene : {glass_beads(10000, 0.3, 0.64), silicone_droplets(10000, 0.66)})
+    benchmark::RegisterBenchmark(("list_build/" + scene.name).c_str(),
+                                 [scene](benchmark::State& s) { list_build(s, scene); })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
 }
 
 // The scene's packing as a LAMMPS data file (atom_style sphere, with velocities), and an
