@@ -89,7 +89,13 @@ def plot_methods(out, db, histories):
         ax_c.plot([], [], "-", color=colour[s], label=s)
     for method, marker in MARKERS.items():
         ax_c.plot([], [], marker, color="gray", label=method)
-    ax_c.set_xscale("log")
+    # Log only where the costs span a decade: within one, matplotlib labels the minor ticks of
+    # a log axis and they overlap.
+    lo, hi = ax_c.dataLim.intervalx
+    if lo > 0 and hi / lo >= 10:
+        ax_c.set_xscale("log")
+    else:
+        ax_c.ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
     ax_c.set_xlabel("cost: relaxation steps of the bisection (all probes)")
     ax_c.set_ylabel("phi_c (bracket of the bisection)")
     ax_c.set_title("phi_c against cost; a line joins the same packings", fontsize=9)
