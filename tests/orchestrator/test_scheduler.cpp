@@ -254,9 +254,13 @@ TEST(Scheduler, NonMonotoneAnswerIsRecorded) {
 }
 
 // Fake physics whose phi_c moves with the seed: 0.597, 0.600, 0.603 for seeds 1, 2, 3.
+double seed_phi_c(const json& j) {
+  return 0.597 + 0.003 * (j["scene"]["seed"].get<int>() - 1);
+}
+
 FakeOutcome seed_dependent(const json& j, int attempt) {
   auto o = test::fake_ok(j, attempt);
-  double pc = 0.597 + 0.003 * (j["scene"]["seed"].get<int>() - 1);
+  double pc = seed_phi_c(j);
   double phi = j["protocol"]["phi"], d = phi - pc;
   bool jammed = d > 0;
   (*o.result)["classification"] = jammed ? "jammed" : "unjammed";
@@ -265,14 +269,19 @@ FakeOutcome seed_dependent(const json& j, int attempt) {
   return o;
 }
 
-TEST(Scheduler, SeedsFormOneEnsembleWithAnErrorBar) {
+// One Hertz-Mindlin history at `seeds` seeds, bisected to 1e-3.
+json seeded_study(int seeds) {
   json s = test::small_study();
   s["base"]["scene"]["force_law"] = "hertz_mindlin";
   s["stages"][0].erase("axes");
-  s["stages"][0]["seeds"] = 3;
+  s["stages"][0]["seeds"] = seeds;
   s["stages"][0]["tolerance"] = 0.001;
   s["stages"][0]["max_probes"] = 12;
-  Harness h(s);
+  return s;
+}
+
+TEST(Scheduler, SeedsFormOneEnsembleWithAnErrorBar) {
+  Harness h(seeded_study(3));
   FakeExecutor exec(seed_dependent);
   h.run(exec);
   EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM v_phi_c WHERE status='converged'"), 3);
@@ -336,19 +345,12 @@ TEST(Scheduler, SeedsFormOneEnsembleWithAnErrorBar) {
 FakeOutcome capped_near_phi_c(const json& j, int attempt) {
   auto o = seed_dependent(j, attempt);
   const double phi = j["protocol"]["phi"];
-  const double pc = 0.597 + 0.003 * (j["scene"]["seed"].get<int>() - 1);
-  if (std::fabs(phi - pc) < 0.004) (*o.result)["status"] = "not_converged";
+  if (std::fabs(phi - seed_phi_c(j)) < 0.004) (*o.result)["status"] = "not_converged";
   return o;
 }
 
 TEST(Scheduler, VerdictsNamePackingsCutOffByTheCap) {
-  json s = test::small_study();
-  s["base"]["scene"]["force_law"] = "hertz_mindlin";
-  s["stages"][0].erase("axes");
-  s["stages"][0]["seeds"] = 2;
-  s["stages"][0]["tolerance"] = 0.001;
-  s["stages"][0]["max_probes"] = 12;
-  Harness h(s);
+  Harness h(seeded_study(2));
   FakeExecutor exec(capped_near_phi_c);
   h.run(exec);
   ASSERT_EQ(h.scalar("SELECT COUNT(*) FROM v_phi_c WHERE status='converged'"), 2);
