@@ -121,10 +121,11 @@ def check_reports(args, work, db_path, hs):
 def main():
     args = arguments(__doc__.splitlines()[0])
     work, db_path = run_study(args, "relaxation-methods", "jamlab-methods-")
-    problems = check_pairs(histories(sqlite3.connect(db_path)))
+    hs = histories(sqlite3.connect(db_path))
+    problems = check_pairs(hs)
     out = os.path.join(work, "plots")
     problems += figure_problems(out, "relaxation_methods", plot(args, db_path, out))
-    problems += check_reports(args, work, db_path, histories(sqlite3.connect(db_path)))
+    problems += check_reports(args, work, db_path, hs)
     return finish(args, work, problems, "relaxation methods paired and plotted")
 
 

@@ -132,12 +132,9 @@ def methods_table(db, histories):
                        f"<td>{_fmt(r.alpha, 2)}</td><td>{_fmt(r.beta, 2)}</td><td>{r.jobs}</td>"
                        f"<td>{r.steps:,}</td><td>{r.worker_s / 60:.1f}</td>"
                        f"<td{' class=off' if r.not_converged else ''}>{r.not_converged}</td></tr>")
-        diffs = "".join(
-            "<td>-</td>" if d is None else f"<td>{d:+.{digits}f}</td>"
-            for d, digits in ((c.difference("phi_c"), 4), (c.difference("z_c"), 2),
-                              (c.difference("alpha"), 2), (c.difference("beta"), 2)))
-        md, fire = c.results.get("damped_md"), c.results.get("fire")
-        ratio = fire.worker_s / md.worker_s if md and fire and md.worker_s > 0 else None
+        diffs = "".join("<td>-</td>" if d is None else f"<td>{d:+.{digits}f}</td>"
+                        for d, digits in c.differences())
+        ratio = c.cost_ratio()
         out.append(f"<tr><td>{html.escape(c.scene)}</td><td>FIRE - MD</td>{diffs}<td></td><td></td>"
                    f"<td>{'-' if ratio is None else f'{ratio:.2f}x'}</td><td></td></tr>")
     out.append("</table>")

@@ -132,11 +132,23 @@ class Comparison:
     scene: str        # the histories' label and seed
     results: dict     # method -> MethodResult
 
+    # The fields whose FIRE - MD difference the reports print, with their digits.
+    COMPARED = (("phi_c", 4), ("z_c", 2), ("alpha", 2), ("beta", 2))
+
     def difference(self, name):
         """FIRE - damped MD of one MethodResult field, or None."""
         fire, md = self.results.get("fire"), self.results.get("damped_md")
         a, b = (getattr(fire, name, None), getattr(md, name, None))
         return None if a is None or b is None else a - b
+
+    def differences(self):
+        """[(FIRE - MD or None, digits)] of the COMPARED fields, in their order."""
+        return [(self.difference(name), digits) for name, digits in self.COMPARED]
+
+    def cost_ratio(self):
+        """FIRE's worker time as a share of damped MD's, or None."""
+        fire, md = self.results.get("fire"), self.results.get("damped_md")
+        return fire.worker_s / md.worker_s if fire and md and md.worker_s > 0 else None
 
 
 def _result(db, h):
