@@ -138,6 +138,44 @@ TEST(StudyValidation, GranularStudiesAreTable1sRows) {
             stage_body(stage_named(table, "scaling_mu0.3")));
 }
 
+// table1-seeds.json is table1.json with two more seeds per row: every history table1.json runs,
+// each once more at seeds 1 and 2, under the same stages, so that run into table1.json's
+// database (or granular-mu0.3-seeds.json's) it computes only the new seeds.
+TEST(StudyValidation, TableOfSeedsIsTable1AtThreeSeeds) {
+  const auto dir = test::source_dir() / "studies" / "zhang-makse-2005";
+  const Study table = load_study(dir / "table1.json");
+  const Study seeds = load_study(dir / "table1-seeds.json");
+  EXPECT_EQ(seeds.seed, table.seed);
+  EXPECT_EQ(seeds.base, table.base);
+  ASSERT_EQ(seeds.stages.size(), table.stages.size());
+  for (std::size_t i = 0; i < table.stages.size(); ++i) {
+    const Stage& want = table.stages[i];
+    const Stage& got = seeds.stages[i];
+    EXPECT_EQ(got.name, want.name);
+    json want_body = want.spec, got_body = got.spec;
+    for (json* j : {&want_body, &got_body}) {
+      j->erase("cases");
+      j->erase("axes");
+    }
+    EXPECT_EQ(got_body, want_body) << want.name;
+    if (want.kind != "bisection") continue;
+    std::multiset<std::string> expected;
+    for (const json& combo : want.combinations) {
+      json spec = make_history(table, combo).spec;
+      expected.insert(spec.dump());
+      for (int seed : {1, 2}) {
+        set_dotted(spec, "scene.seed", seed);
+        expected.insert(spec.dump());
+      }
+    }
+    std::multiset<std::string> have;
+    for (const json& combo : got.combinations) have.insert(make_history(seeds, combo).spec.dump());
+    EXPECT_EQ(have, expected) << want.name;
+  }
+  EXPECT_EQ(specs_without_method(seeds, "phi_c_mu0.3"),
+            specs_without_method(load_study(dir / "granular-mu0.3-seeds.json"), "phi_c"));
+}
+
 TEST(StudyValidation, SlurmOptions) {
   json s = valid();
   s["execution"]["slurm"] = {{"partition", "short"}, {"time_limit", "2:00:00"},
