@@ -37,10 +37,6 @@ CAPTIONS = {
     "relaxation_methods": "FIRE against damped MD on the same compressed packings: phi_c "
                           "against the bisection's cost, and pressure and Z at the same phi",
 }
-# Digits Table I prints: a value is read as +- half its last digit.
-PAPER_RESOLUTION = {"phi_c": 0.0005, "z_c": 0.005, "alpha": 0.005, "beta": 0.005}
-
-
 def _fmt(v, prec, err=None):
     if v is None or (isinstance(v, float) and not math.isfinite(v)):
         return "-"
@@ -55,8 +51,7 @@ def _dev_cell(measured, err, ref, name):
     if measured is None or ref is None:
         return "<td>-</td>"
     dev = measured - ref
-    combined = math.hypot(err or 0.0, PAPER_RESOLUTION[name])
-    off = abs(dev) > 2 * combined
+    off = paper.outside(measured, err, ref, name)
     mark = " class='off' title='outside 2 combined uncertainties'" if off else ""
     return f"<td{mark}>{dev:+.{3 if name == 'phi_c' else 2}f}{' &#x2717;' if off else ''}</td>"
 

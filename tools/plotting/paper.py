@@ -14,6 +14,8 @@ TABLE1 = [
     ("glass_mu_inf", math.inf, 2e2, 0.571, 3.98, 1.66, 0.45),
 ]
 PAPER_N = 10000
+# Digits Table I prints: a value is read as +- half its last digit.
+RESOLUTION = {"phi_c": 0.0005, "z_c": 0.005, "alpha": 0.005, "beta": 0.005}
 # Mean radius [m] and jamlab's reference time t_ref [s] of the presets (engine
 # scene_physics: 2R sqrt(rho / G) for glass; the nonlinear droplet contact period).
 RADIUS = {"glass": 1e-4, "droplets": 1e-6}
@@ -64,3 +66,11 @@ def rows_for_histories(infos):
         if row is not None:
             out[info.history.id] = row
     return out
+
+
+def outside(measured, err, ref, name):
+    """Whether `measured` (+- err, from the seeds or the fit) lies more than two combined
+    uncertainties from the paper's `ref`, the paper's printed resolution being the other."""
+    if measured is None or ref is None:
+        return False
+    return abs(measured - ref) > 2 * math.hypot(err or 0.0, RESOLUTION[name])

@@ -21,6 +21,25 @@ def _paper_slope(log, x, law, slope, colour, name):
                label=f"paper (Table I): {name} = {slope:.2f}")
 
 
+def _rows(histories):
+    """label -> (colour index, count): the seeds of one row share a label, a colour and one
+    legend entry."""
+    rows = {}
+    for h in histories:
+        index, count = rows.get(h.label, (len(rows), 0))
+        rows[h.label] = (index, count + 1)
+    return rows
+
+
+def _legend(h, rows, seen):
+    """The legend label of h's row the first time the row is drawn, else none."""
+    if h.label in seen:
+        return "_nolegend_"
+    seen.add(h.label)
+    count = rows[h.label][1]
+    return h.label + (f" ({count} seeds)" if count > 1 else "")
+
+
 def plot_scaling(out, histories, mode, paper_rows=None):
     """paper_rows: history id -> its Table I row (paper.rows_for_histories); each such history
     gets the paper's exponent, phi_c and Z_c drawn dashed beside its own."""
@@ -29,14 +48,24 @@ def plot_scaling(out, histories, mode, paper_rows=None):
     if not usable:
         out.skip("pressure_phi / z_phi", "no jammed packings")
         return
+    rows = _rows(usable)
     for quantity in ("pressure", "z"):
         fig, (lin, log) = plt.subplots(1, 2, figsize=(10, 4))
         anyfit = False
-        for i, h in enumerate(usable):
-            c = history_colour(i)
+        seen_lin, seen_log, seen_paper = set(), set(), set()
+        # Each row's exponents, one per seed, in one legend entry.
+        key = "alpha" if quantity == "pressure" else "beta"
+        exponents, z_cs = {}, {}
+        for h in usable:
+            fit = h.fits.get(mode)
+            if fit is not None:
+                exponents.setdefault(h.label, []).append(f"{fit[key]:.2f}")
+                z_cs.setdefault(h.label, []).append(f"{fit['z_c']:.2f}")
+        for h in usable:
+            c = history_colour(rows[h.label][0])
             fit, phi, pres, z = _series(h, mode)
             y = pres if quantity == "pressure" else z
-            lin.plot(phi, y, "o", color=c, label=h.label)
+            lin.plot(phi, y, "o", color=c, label=_legend(h, rows, seen_lin))
             if fit is None:
                 continue
             anyfit = True
@@ -46,22 +75,24 @@ def plot_scaling(out, histories, mode, paper_rows=None):
             x = np.geomspace(d.min(), d.max(), 100) if len(d) else None
             if quantity == "pressure":
                 law = lambda d: fit["a"] * d ** fit["alpha"]  # noqa: E731
-                text = f"alpha = {fit['alpha']:.2f}"
                 ylog = pres
             else:
                 law = lambda d: fit["b"] * d ** fit["beta"]  # noqa: E731
-                text = f"beta = {fit['beta']:.2f}, Z_c = {fit['z_c']:.2f}"
                 ylog = z - fit["z_c"]
+            text = f"{key} = {', '.join(exponents[h.label])}" + (
+                "" if quantity == "pressure" else f", Z_c = {', '.join(z_cs[h.label])}")
             if x is not None:
                 lin.plot(phi_c + x, law(x) + (0 if quantity == "pressure" else fit["z_c"]),
                          "-", color=c, lw=1)
                 keep = (phi > phi_c) & (ylog > 0)
+                label = _legend(h, rows, seen_log)
                 log.loglog(phi[keep] - phi_c, ylog[keep], "o", color=c,
-                           label=f"{h.label}: {text}")
+                           label=label if label == "_nolegend_" else f"{label}: {text}")
                 log.loglog(x, law(x), "-", color=c, lw=1)
             lin.axvline(phi_c, color=c, ls=":", lw=0.8)
             row = paper_rows.get(h.id)
-            if row is not None and x is not None:
+            if row is not None and x is not None and h.label not in seen_paper:
+                seen_paper.add(h.label)
                 _, _, _, paper_phi_c, paper_z_c, paper_alpha, paper_beta = row
                 if quantity == "pressure":
                     _paper_slope(log, x, law, paper_alpha, c, "alpha")
@@ -110,15 +141,19 @@ def plot_pressure_natural(out, db, histories, mode):
     fig, ax = plt.subplots(figsize=(6, 4.5))
     drawn = 0
     labels = set()
-    for i, h in enumerate(h for h in histories if h.jammed()):
+    usable = [h for h in histories if h.jammed()]
+    rows, seen = _rows(usable), set()
+    for h in usable:
         scale = pressure_scale(db, h)
         fit, phi, pres, _ = _series(h, mode)
         if scale is None or fit is None:
             continue
-        c = history_colour(i)
+        c = history_colour(rows[h.label][0])
         d = phi - fit["phi_c"]
         keep = d > 0
-        ax.loglog(d[keep], pres[keep] / scale[0], "o", color=c, label=f"{h.label} ({scale[1]})")
+        label = _legend(h, rows, seen)
+        ax.loglog(d[keep], pres[keep] / scale[0], "o", color=c,
+                  label=label if label == "_nolegend_" else f"{label} ({scale[1]})")
         x = np.geomspace(d[keep].min(), d[keep].max(), 50) if keep.any() else None
         if x is not None:
             ax.loglog(x, fit["a"] * x ** fit["alpha"] / scale[0], "-", color=c, lw=1)

@@ -21,6 +21,13 @@ def ensembles_of(db, histories):
     return {label: members for (_, label), members in groups.items() if len(members) > 1}
 
 
+def first_seeds(db, histories):
+    """Each ensemble's first seed (its lowest history id) and every history of no ensemble of
+    two or more: figures of single packings draw one seed per row, not a panel per seed."""
+    later = {h.id for members in ensembles_of(db, histories).values() for h in members[1:]}
+    return [h for h in histories if h.id not in later]
+
+
 def _seed_curve(history, quantity, edges):
     """One seed's mean of log10(y) in each log bin of phi - phi_c (NaN where it has no
     packing), about its own phi_c: seeds jam at different phi, and the scaling is about each
@@ -72,6 +79,11 @@ def plot_seed_scaling(out, db, histories):
     lo, hi = math.floor(math.log10(min(d_all))), math.ceil(math.log10(max(d_all)))
     edges = np.logspace(lo, hi, (hi - lo) * BINS_PER_DECADE + 1)
     mid = np.sqrt(edges[:-1] * edges[1:])
+    # The members' own label (system and rate) reads better than the ensemble's list of every
+    # override; the long one stays where two ensembles would share a short one.
+    short = {label: members[0].label for label, members in ensembles.items()}
+    if len(set(short.values())) < len(short):
+        short = {label: label for label in ensembles}
     for quantity, ylabel in (("pressure", "Pressure [Pa]"), ("z", "Z - Z_c")):
         fig, ax = plt.subplots(figsize=(6, 4.5))
         drawn = False
@@ -88,7 +100,7 @@ def plot_seed_scaling(out, db, histories):
             ax.errorbar(mid[keep], y, yerr=[y - 10 ** (mean[keep] - err),
                                             10 ** (mean[keep] + err) - y],
                         fmt="o", color=history_colour(i), capsize=3,
-                        label=f"{label} ({len(members)} seeds)")
+                        label=f"{short[label]} ({len(members)} seeds)")
             drawn = True
         if not drawn:
             plt.close(fig)
