@@ -39,9 +39,12 @@ inline constexpr int kExitInterrupted = 130;
 // `interrupt` counts the signals received (SIGINT, SIGTERM, SIGHUP): Scheduler's protocol.
 int run_command(const RunArgs& args, const std::atomic<int>& interrupt);
 int status_command(const std::filesystem::path& db);
-int report_command(const std::filesystem::path& db);
+// study: only that study's ensembles and histories (a database can hold several that share
+// jobs); empty: all of them.
+int report_command(const std::filesystem::path& db, const std::string& study);
 // Runs tools/report-html (Python 3 with matplotlib) on the database.
-int html_report_command(const std::filesystem::path& db, const std::filesystem::path& out);
+int html_report_command(const std::filesystem::path& db, const std::filesystem::path& out,
+                        const std::string& study);
 // format: csv | json (an array of objects, NULL as null); out: a file, or stdout when empty.
 int export_command(const std::filesystem::path& db, const std::string& table,
                    const std::string& format, const std::filesystem::path& out);

@@ -30,7 +30,7 @@ struct Options {
   RunArgs run;
   int jobs = 0;
   std::string worker, runs_dir;
-  std::string db, table, html_out, format = "csv", out_file;
+  std::string db, table, html_out, format = "csv", out_file, report_study;
   std::string job_state, job_key, study_file;
   std::int64_t history_id = 0;
   std::vector<std::string> job_keys;
@@ -96,6 +96,8 @@ void add_database_commands(CLI::App& app, Options& o, Commands& k) {
   k.report->add_option("--db", o.db, "database")->required();
   k.report->add_option("--html", o.html_out,
                        "write one self-contained HTML report (figures inline) to this file");
+  k.report->add_option("--study", o.report_study,
+                       "only this study (default: every study in the database)");
   k.exp = app.add_subcommand("export", "a table or view as CSV or JSON");
   k.exp->add_option("--db", o.db, "database")->required();
   k.exp->add_option("--table", o.table, "table or view name")->required();
@@ -156,7 +158,8 @@ int dispatch(Options& o, const Commands& k, int argc, char** argv) {
   }
   if (*k.status) return status_command(o.db);
   if (*k.report)
-    return o.html_out.empty() ? report_command(o.db) : html_report_command(o.db, o.html_out);
+    return o.html_out.empty() ? report_command(o.db, o.report_study)
+                              : html_report_command(o.db, o.html_out, o.report_study);
   if (*k.exp) return export_command(o.db, o.table, o.format, o.out_file);
   if (*k.jobs)
     return jobs_command(

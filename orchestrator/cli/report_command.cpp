@@ -1,8 +1,10 @@
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spawn.h>
 #include <spdlog/spdlog.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -130,9 +132,16 @@ void print_ensemble_seeds(const EnsembleReportRow& e) {
           : "");
 }
 
+// Rows of one study only, when a study is named.
+template <class Row>
+std::vector<Row> of_study(std::vector<Row> rows, const std::string& study) {
+  if (!study.empty()) std::erase_if(rows, [&](const Row& r) { return r.study != study; });
+  return rows;
+}
+
 // One row per ensemble: phi_c over the seeds, the jamming window, the pooled fit.
-void print_ensembles(Db& db) {
-  const std::vector<EnsembleReportRow> ensembles = ensemble_report_rows(db);
+void print_ensembles(Db& db, const std::string& study) {
+  const std::vector<EnsembleReportRow> ensembles = of_study(ensemble_report_rows(db), study);
   if (ensembles.empty()) return;
   print_ensemble_header();
   for (const EnsembleReportRow& e : ensembles) {
@@ -188,8 +197,8 @@ void print_history_verdict(const HistoryReportRow& h) {
 }
 
 // One row per history: the bisection, then the free and the fixed-phi_c fits side by side.
-void print_histories(Db& db) {
-  const std::vector<HistoryReportRow> histories = history_report_rows(db);
+void print_histories(Db& db, const std::string& study) {
+  const std::vector<HistoryReportRow> histories = of_study(history_report_rows(db), study);
   print_history_header();
   for (const HistoryReportRow& h : histories) {
     print_history_values(h);
@@ -197,24 +206,47 @@ void print_histories(Db& db) {
   }
 }
 
+// The names of the studies in the database, for an error that lists them.
+std::vector<std::string> study_names(Db& db) {
+  Statement q(db, "SELECT DISTINCT name FROM studies ORDER BY id");
+  std::vector<std::string> out;
+  while (q.step()) out.push_back(q.text(0));
+  return out;
+}
+
+// Whether `study` is empty or names a study of the database; logs the error when not.
+bool known_study(const std::filesystem::path& file, const std::string& study) {
+  if (study.empty()) return true;
+  std::unique_ptr<Db> db = open_existing_or_log(file);
+  if (!db) return false;
+  const std::vector<std::string> names = study_names(*db);
+  if (std::find(names.begin(), names.end(), study) != names.end()) return true;
+  spdlog::error("report --study: no study '{}' in {} (it holds: {})", study, file.string(),
+                fmt::join(names, ", "));
+  return false;
+}
+
 }  // namespace
 
-int report_command(const std::filesystem::path& file) {
+int report_command(const std::filesystem::path& file, const std::string& study) {
   std::unique_ptr<Db> db = open_existing_or_log(file);
   if (!db) return kExitError;
-  print_ensembles(*db);
-  print_histories(*db);
+  if (!known_study(file, study)) return kExitBadStudy;
+  print_ensembles(*db, study);
+  print_histories(*db, study);
   return kExitOk;
 }
 
 // The HTML report draws its figures with the matplotlib code tools/plot uses, so it is that
 // script's job; this finds it ($JAMLAB_TOOLS, else the source tree this binary was built from)
 // and passes the arguments on.
-int html_report_command(const std::filesystem::path& db, const std::filesystem::path& out) {
+int html_report_command(const std::filesystem::path& db, const std::filesystem::path& out,
+                        const std::string& study) {
   if (!std::filesystem::exists(db)) {
     spdlog::error("no such database: {}", db.string());
     return kExitBadStudy;
   }
+  if (!known_study(db, study)) return kExitBadStudy;
   const char* env = std::getenv("JAMLAB_TOOLS");
   const std::filesystem::path tools = env ? env : JAMLAB_SOURCE_DIR "/tools";
   const std::filesystem::path script = tools / "report-html";
@@ -229,8 +261,12 @@ int html_report_command(const std::filesystem::path& db, const std::filesystem::
                              const_cast<char*>("--db"),
                              const_cast<char*>(d.c_str()),
                              const_cast<char*>("--out"),
-                             const_cast<char*>(o.c_str()),
-                             nullptr};
+                             const_cast<char*>(o.c_str())};
+  if (!study.empty()) {
+    argv.push_back(const_cast<char*>("--study"));
+    argv.push_back(const_cast<char*>(study.c_str()));
+  }
+  argv.push_back(nullptr);
   pid_t pid = -1;
   if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) {
     spdlog::error("report --html: cannot run /usr/bin/python3 (Debian python3-matplotlib)");

@@ -288,6 +288,34 @@ TEST(Cli, TwoVersionsOfAStudyAreToldApart) {
   EXPECT_LT(std::stod(status.substr(elapsed + 8)), 2.5) << status;
 }
 
+// Two studies run into one database (as granular-mu0.3-seeds.json and table1-seeds.json share
+// jobs): report --study prints the one named, and a name the database lacks is an error that
+// names it and lists the studies there.
+TEST(Cli, ReportStudyPicksOneOfTheStudiesOfADatabase) {
+  TempDir dir;
+  const std::string db = (dir / "two.db").string();
+  for (const char* name : {"first", "second"}) {
+    write_bisection_study(dir / (std::string(name) + ".json"), name, 0.02);
+    ASSERT_EQ(run({jamlab(), "run", (dir / (std::string(name) + ".json")).string(), "--db", db,
+                   "--worker", fake_worker()},
+                  dir / name),
+              0)
+        << slurp(dir / name);
+  }
+  ASSERT_EQ(run({jamlab(), "report", "--db", db}, dir / "all"), 0);
+  const std::string all = slurp(dir / "all");
+  EXPECT_NE(all.find("[first v1]"), std::string::npos) << all;
+  EXPECT_NE(all.find("[second v1]"), std::string::npos) << all;
+  ASSERT_EQ(run({jamlab(), "report", "--db", db, "--study", "second"}, dir / "one"), 0);
+  const std::string one = slurp(dir / "one");
+  EXPECT_EQ(one.find("[first v1]"), std::string::npos) << one;
+  EXPECT_NE(one.find("[second v1]"), std::string::npos) << one;
+  EXPECT_EQ(run({jamlab(), "report", "--db", db, "--study", "third"}, dir / "bad"), 2);
+  const std::string bad = slurp(dir / "bad");
+  EXPECT_NE(bad.find("no study 'third'"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("first, second"), std::string::npos) << bad;
+}
+
 // Workers run from a content-addressed copy beside the database: overwriting the binary a
 // study was started with (a rebuild) breaks none of the workers that start next, and a
 // history whose results came from two binaries is flagged.
