@@ -5,7 +5,6 @@ A calibration study has one grid stage named 'reference' (a single job with ever
 strict end) and grid stages named 'knob NAME', each varying one field; the other fields stay
 at the engine's defaults."""
 import json
-import math
 from dataclasses import dataclass
 
 import matplotlib.pyplot as plt

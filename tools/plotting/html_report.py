@@ -12,7 +12,6 @@ from . import paper
 from .common import Output
 from .isostatic import ensemble_fit
 from .methods import compare as compare_methods
-from .seeds import describe as describe_histories
 from .seeds import system_of
 
 CAPTIONS = {
@@ -185,26 +184,12 @@ def figures(db, histories, fit_mode):
     """Every figure tools/plot draws, as (name, PNG bytes)."""
     from .finite_size import plot_finite_size
     from .methods import plot_methods
-    from .forces import plot_forces, plot_forces_pooled, plot_participation
-    from .scaling import plot_pressure_natural, plot_scaling
-    from .seed_scaling import plot_seed_scaling
-    from .structure import plot_contact_numbers, plot_plasticity, plot_rdf
+    from .section_iv import draw_section_iv
     from .sweeps import plot_friction_sweep, plot_rate_sweep
-    from .timeseries import plot_pressure_time
     with tempfile.TemporaryDirectory() as tmp:
         out = Output(tmp)
         if histories:
-            plot_scaling(out, histories, fit_mode,
-                         paper.rows_for_histories(describe_histories(db, histories)))
-            plot_seed_scaling(out, db, histories)
-            plot_pressure_natural(out, db, histories, fit_mode)
-            plot_pressure_time(out, histories)
-            plot_forces(out, db, histories)
-            plot_forces_pooled(out, histories)
-            plot_participation(out, histories)
-            plot_plasticity(out, db, histories)
-            plot_rdf(out, db, histories)
-            plot_contact_numbers(out, db, histories)
+            draw_section_iv(out, db, histories, fit_mode)
             plot_rate_sweep(out, [(db, histories)])
             plot_friction_sweep(out, [(db, histories)])
             plot_methods(out, db, histories)
