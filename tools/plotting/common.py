@@ -37,6 +37,25 @@ def history_colour(i):
     return plt.get_cmap("tab10")(i % 10)
 
 
+def rows_of(histories):
+    """label -> (colour index, count): the seeds of one row share a label, a colour and one
+    legend entry."""
+    rows = {}
+    for h in histories:
+        index, count = rows.get(h.label, (len(rows), 0))
+        rows[h.label] = (index, count + 1)
+    return rows
+
+
+def row_legend(h, rows, seen):
+    """The legend label of h's row the first time the row is drawn, else none."""
+    if h.label in seen:
+        return "_nolegend_"
+    seen.add(h.label)
+    count = rows[h.label][1]
+    return h.label + (f" ({count} seeds)" if count > 1 else "")
+
+
 def panels(n, width=4.8, height=3.8):
     """A figure with n axes in a grid of at most 2 columns; returns (fig, list of axes)."""
     cols = 1 if n == 1 else 2

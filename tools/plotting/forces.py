@@ -1,7 +1,8 @@
 """Force distributions P(f) scaled by the mean, with the exponential-tail fit (paper Figs. 5, 6)."""
 import numpy as np
 
-from .common import centres, fmt_pressure, history_colour, panels, plt, pressure_colours, spread
+from .common import (centres, fmt_pressure, history_colour, panels, plt, pressure_colours, row_legend,
+                     rows_of, spread)
 from .data import distribution
 
 KINDS = {"normal": "f_n", "tangential": "f_t"}
@@ -53,15 +54,19 @@ def plot_forces(out, db, histories):
 
 
 def plot_participation(out, histories):
+    """Gamma of every jammed packing against its pressure: points, not lines, since each is one
+    packing's value; the seeds of a row share its colour."""
     fig, ax = plt.subplots(figsize=(5.5, 4))
     drawn = False
-    for i, h in enumerate(histories):
+    rows, seen = rows_of(histories), set()
+    for h in histories:
         pts = [(p.pressure, p.measurements.get("participation.gamma")) for p in h.jammed()]
         pts = sorted((x, g) for x, g in pts if g is not None and x > 0)
         if pts:
             drawn = True
             x, g = zip(*pts)
-            ax.semilogx(x, g, "o-", color=history_colour(i), label=h.label)
+            ax.semilogx(x, g, "o", color=history_colour(rows[h.label][0]),
+                        label=row_legend(h, rows, seen))
     if not drawn:
         plt.close(fig)
         out.skip("gamma_pressure", "no participation.gamma measurements")

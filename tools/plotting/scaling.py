@@ -1,7 +1,7 @@
 """Pressure and Z against phi with the power-law fits (paper Fig. 3)."""
 import numpy as np
 
-from .common import history_colour, plt
+from .common import history_colour, plt, row_legend as _legend, rows_of as _rows
 
 
 def _series(history, mode):
@@ -19,25 +19,6 @@ def _paper_slope(log, x, law, slope, colour, name):
     mid = float(np.exp(np.mean(np.log(x))))
     log.loglog(x, law(mid) * (x / mid) ** slope, "--", color=colour, lw=0.9, alpha=0.7,
                label=f"paper (Table I): {name} = {slope:.2f}")
-
-
-def _rows(histories):
-    """label -> (colour index, count): the seeds of one row share a label, a colour and one
-    legend entry."""
-    rows = {}
-    for h in histories:
-        index, count = rows.get(h.label, (len(rows), 0))
-        rows[h.label] = (index, count + 1)
-    return rows
-
-
-def _legend(h, rows, seen):
-    """The legend label of h's row the first time the row is drawn, else none."""
-    if h.label in seen:
-        return "_nolegend_"
-    seen.add(h.label)
-    count = rows[h.label][1]
-    return h.label + (f" ({count} seeds)" if count > 1 else "")
 
 
 def plot_scaling(out, histories, mode, paper_rows=None):

@@ -10,8 +10,8 @@ from .timeseries import plot_pressure_time
 
 
 def draw_section_iv(out, db, histories, fit_mode):
-    """Scaling with every seed (one colour per row), pooled over seeds, and the figures of
-    single packings for each row's first seed: a panel or a curve per seed would repeat each
+    """Scaling and Gamma with every seed (one colour per row), pooled over seeds, and the
+    figures of single packings for each row's first seed: a panel or a curve per seed would repeat each
     row two or three times over."""
     plot_scaling(out, histories, fit_mode,
                  paper.rows_for_histories(describe_histories(db, histories)))
@@ -21,7 +21,7 @@ def draw_section_iv(out, db, histories, fit_mode):
     plot_pressure_time(out, one_each)
     plot_forces(out, db, one_each)
     plot_forces_pooled(out, one_each)
-    plot_participation(out, one_each)
+    plot_participation(out, histories)
     plot_plasticity(out, db, one_each)
     plot_rdf(out, db, one_each)
     plot_contact_numbers(out, db, one_each)
