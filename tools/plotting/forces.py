@@ -99,14 +99,18 @@ def _scaled_forces(work_dir):
 
 
 def plot_forces_pooled(out, histories):
-    """P(f_n) and P(f_t) pooled over every jammed packing of a history, each packing's forces in
-    units of its own mean, in log-spaced bins: at N ~ 100 one packing has too few contacts for
-    the tail, and the pooled distribution is what reads (paper Figs. 5 and 6)."""
-    pooled = []
+    """P(f_n) and P(f_t) pooled over every jammed packing of a row (all its seeds), each
+    packing's forces in units of its own mean, in log-spaced bins: at N ~ 100 one packing has
+    too few contacts for the tail, and the pooled distribution is what reads (paper Figs. 5
+    and 6)."""
+    members = {}
     for h in histories:
+        members.setdefault(h.label, []).append(h)
+    pooled = []
+    for label, hs in members.items():
         per_kind = {"normal": [], "tangential": []}
         packings = 0
-        for p in h.jammed():
+        for p in (p for h in hs for p in h.jammed()):
             forces = _scaled_forces(p.work_dir)
             if not forces:
                 continue
@@ -114,13 +118,15 @@ def plot_forces_pooled(out, histories):
             for kind, v in forces.items():
                 per_kind[kind].append(v)
         if packings:
-            pooled.append((h, packings, {k: np.concatenate(v) for k, v in per_kind.items() if v}))
+            seeds = f" of {len(hs)} seeds" if len(hs) > 1 else ""
+            pooled.append((f"{label}: {packings} packings{seeds}", packings,
+                           {k: np.concatenate(v) for k, v in per_kind.items() if v}))
     if not pooled:
         out.skip("force_pooled", "no contacts.csv of a jammed packing to pool")
         return
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for ax, (kind, sym) in zip(axes, KINDS.items()):
-        for i, (h, packings, forces) in enumerate(pooled):
+        for i, (label, packings, forces) in enumerate(pooled):
             v = forces.get(kind)
             if v is None or len(v) < 10:
                 continue
@@ -130,10 +136,10 @@ def plot_forces_pooled(out, histories):
             keep = counts > 0
             mid = np.sqrt(edges[:-1] * edges[1:])
             ax.loglog(mid[keep], dens[keep], "o", ms=4, color=history_colour(i),
-                      label=f"{h.label}: {packings} packings, {len(v)} contacts")
+                      label=f"{label}, {len(v)} contacts")
         ax.set_xlabel(f"{sym} / <{sym}>")
         ax.set_ylabel(f"P({sym})")
-        ax.set_title(f"P({sym}) pooled over each history's jammed packings, log-spaced bins",
+        ax.set_title(f"P({sym}) pooled over each row's jammed packings, log-spaced bins",
                      fontsize=8)
         ax.legend(fontsize=6)
     out.save(fig, "force_pooled")

@@ -10,9 +10,9 @@ from .timeseries import plot_pressure_time
 
 
 def draw_section_iv(out, db, histories, fit_mode):
-    """Scaling and Gamma with every seed (one colour per row), pooled over seeds, and the
-    figures of single packings for each row's first seed: a panel or a curve per seed would repeat each
-    row two or three times over."""
+    """Scaling, Gamma and the pooled force distributions with every seed (one colour per row),
+    scaling pooled over the seeds, and the figures of single packings for each row's first
+    seed: a panel or a curve per seed would repeat each row two or three times over."""
     plot_scaling(out, histories, fit_mode,
                  paper.rows_for_histories(describe_histories(db, histories)))
     plot_seed_scaling(out, db, histories)
@@ -20,7 +20,7 @@ def draw_section_iv(out, db, histories, fit_mode):
     one_each = first_seeds(db, histories)
     plot_pressure_time(out, one_each)
     plot_forces(out, db, one_each)
-    plot_forces_pooled(out, one_each)
+    plot_forces_pooled(out, histories)
     plot_participation(out, histories)
     plot_plasticity(out, db, one_each)
     plot_rdf(out, db, one_each)
