@@ -63,7 +63,11 @@ def _rows(db, study):
                    e.window_width, e.window_unresolved, e.z_c, e.z_c_lo, e.z_c_hi, e.alpha,
                    e.alpha_lo, e.alpha_hi, e.beta, e.beta_lo, e.beta_hi, e.contradictions,
                    e.ensemble_id, e.fit_quality, e.fit_causes
-            FROM v_ensembles e {where} ORDER BY e.study, e.version, e.ensemble_id"""
+            FROM v_ensembles e {where}
+            ORDER BY e.study, e.version,
+                     (SELECT MIN(f.ensemble_id) FROM v_ensembles f WHERE f.study = e.study
+                      AND f.version = e.version AND f.stage = e.stage),
+                     e.rate DESC, e.ensemble_id"""
     return db.execute(q, args).fetchall()
 
 
@@ -202,7 +206,7 @@ def figures(db, histories, fit_mode):
         return result, out.skipped
 
 
-STYLE = """body{font-family:sans-serif;max-width:1250px;margin:2em auto;color:#222}
+STYLE = """body{font-family:sans-serif;max-width:1400px;margin:2em auto;color:#222}
 table{border-collapse:collapse;margin:1em 0;font-size:13px}td,th{border:1px solid #bbb;padding:3px 6px;text-align:right}
 td:first-child{text-align:left}.off{background:#fde0dc}figure{margin:1.5em 0}img{max-width:100%}
 small{color:#666}code{font-size:12px}"""
