@@ -71,10 +71,6 @@ def _rows(db, study):
     return db.execute(q, args).fetchall()
 
 
-def _half_width(lo, hi):
-    return (hi - lo) / 2 if lo is not None and hi is not None else None
-
-
 def table_one(db, study):
     out = ["<table class='t1'><tr><th>system</th><th>rate</th><th>N</th><th>seeds</th>"
            "<th>phi_c</th><th>paper</th><th>dev</th><th>Z_c</th><th>paper</th><th>dev</th>"
@@ -91,9 +87,9 @@ def table_one(db, study):
                  f"<td>{rate if rate is not None else '-'} {html.escape(unit or '')}</td>",
                  f"<td>{n}</td><td>{ns}</td>", f"<td>{_fmt(pc, 4, pc_ci)}</td>"]
         for val, err, idx, name, prec in ((pc, pc_ci, 3, "phi_c", 4),
-                                           (zc, _half_width(zlo, zhi), 4, "z_c", 2),
-                                           (al, _half_width(alo, ahi), 5, "alpha", 2),
-                                           (be, _half_width(blo, bhi), 6, "beta", 2)):
+                                           (zc, paper.half_width(zlo, zhi), 4, "z_c", 2),
+                                           (al, paper.half_width(alo, ahi), 5, "alpha", 2),
+                                           (be, paper.half_width(blo, bhi), 6, "beta", 2)):
             if name != "phi_c":
                 cells.append(f"<td>{_fmt(val, prec, err)}</td>")
             cells.append(f"<td>{ref[idx] if ref else '-'}</td>")

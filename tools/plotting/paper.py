@@ -68,6 +68,11 @@ def rows_for_histories(infos):
     return out
 
 
+def half_width(lo, hi):
+    """Half the width of an interval, the +- a deviation is weighed with; None if open."""
+    return (hi - lo) / 2 if lo is not None and hi is not None else None
+
+
 def outside(measured, err, ref, name):
     """Whether `measured` (+- err, from the seeds or the fit) lies more than two combined
     uncertainties from the paper's `ref`, the paper's printed resolution being the other."""
