@@ -163,6 +163,14 @@ ProtocolSpec parse_protocol(JsonFields f, const SceneSpec& scene, const std::str
                 "own criteria, so use \"damped_md\" or leave stop_on_creep false");
     p.relax.stop_when_certain = r.boolean("stop_when_certain", false);
     p.relax.certain_tolerance = r.number("certain_tolerance", 1e-2, 0, 1, true, false);
+    p.relax.certain_horizon = static_cast<int>(r.integer("certain_horizon", 0, 0, 100));
+    if (p.relax.certain_horizon > 0 &&
+        !(p.relax.stop_when_certain && p.relax.method == RelaxMethod::damped_md))
+      r.problem("certain_horizon",
+                std::to_string(p.relax.certain_horizon) +
+                    " projects damped MD's falling pressure for stop_when_certain; it needs "
+                    "stop_when_certain true and method \"damped_md\" (FIRE's pressure near "
+                    "phi_c falls in jammed packings too)");
     r.finish();
   } else {
     p.steps = f.integer("steps", std::nullopt, 0, 1'000'000'000'000);
@@ -284,7 +292,8 @@ nlohmann::json JobSpec::resolved() const {
                    {"force_tolerance", p.relax.force_tolerance},
                    {"stop_on_creep", p.relax.stop_on_creep},
                    {"stop_when_certain", p.relax.stop_when_certain},
-                   {"certain_tolerance", p.relax.certain_tolerance}};
+                   {"certain_tolerance", p.relax.certain_tolerance},
+                   {"certain_horizon", p.relax.certain_horizon}};
   } else {
     pr["steps"] = p.steps;
   }

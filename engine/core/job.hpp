@@ -46,6 +46,9 @@ struct RelaxSpec {
   // Stop as soon as the classification is certain (monitor): bisection probes need only it.
   bool stop_when_certain = false;
   double certain_tolerance = 1e-2;  // pressure spread over a window a rigid network may keep
+  // With stop_when_certain and damped MD: windows within which a falling pressure, whatever
+  // the network, must be projected to reach the floor to stop as unjammed; 0 turns it off.
+  int certain_horizon = 0;
 };
 
 struct StartSpec {

@@ -43,6 +43,7 @@ RelaxationMonitor::Verdict RelaxationMonitor::observe(double pressure, double ki
           return Verdict::kCertainJammed;
         if (hypostatic_samples_ >= samples_per_window_ && decays_to_floor())
           return Verdict::kCertainUnjammed;
+        if (falls_to_floor_soon()) return Verdict::kCertainFall;
       }
       // Falling by more than the tolerance also keeps this apart from a pressure that held
       // still, which the jammed test above has seen first.
@@ -55,24 +56,62 @@ RelaxationMonitor::Verdict RelaxationMonitor::observe(double pressure, double ki
   return Verdict::kContinue;
 }
 
-bool RelaxationMonitor::decays_to_floor() const {
-  if (samples_.size() < samples_per_window_ || !(spec_.pressure_floor > 0)) return false;
+RelaxationMonitor::LogFit RelaxationMonitor::log_fit(std::size_t from, std::size_t to) const {
   // Least squares of ln P against the sample index.
-  const double n = static_cast<double>(samples_.size());
+  const double n = static_cast<double>(to - from);
   double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
-  for (std::size_t k = 0; k < samples_.size(); ++k) {
-    if (!(samples_[k] > 0)) return false;
-    const double x = static_cast<double>(k), y = std::log(samples_[k]);
+  for (std::size_t k = from; k < to; ++k) {
+    if (!(samples_[k] > 0)) return {};
+    const double x = static_cast<double>(k - from), y = std::log(samples_[k]);
     sx += x, sy += y, sxx += x * x, sxy += x * y, syy += y * y;
   }
   const double vx = sxx - sx * sx / n, vy = syy - sy * sy / n, cxy = sxy - sx * sy / n;
-  if (!(vx > 0) || !(vy > 0)) return false;
-  const double slope = cxy / vx;  // per sample
-  if (!(slope < 0) || cxy * cxy / (vx * vy) < kDecayFit) return false;
+  if (!(vx > 0) || !(vy > 0)) return {};
+  return {.valid = true, .slope = cxy / vx, .r2 = cxy * cxy / (vx * vy)};
+}
+
+bool RelaxationMonitor::decays_to_floor() const {
+  if (samples_.size() < samples_per_window_ || !(spec_.pressure_floor > 0)) return false;
+  const LogFit fit = log_fit(0, samples_.size());
+  const double slope = fit.slope;  // per sample
+  if (!fit.valid || !(slope < 0) || fit.r2 < kDecayFit) return false;
   const double samples_to_floor =
       (std::log(spec_.pressure_floor) - std::log(samples_.back())) / slope;
   return static_cast<double>(steps_) + samples_to_floor * static_cast<double>(sample_every_) <=
          static_cast<double>(spec_.max_steps);
+}
+
+bool RelaxationMonitor::falls_to_floor_soon() const {
+  if (spec_.certain_horizon <= 0 || spec_.method != contract::RelaxMethod::damped_md ||
+      samples_.size() < samples_per_window_ || !(spec_.pressure_floor > 0))
+    return false;
+  const LogFit whole = log_fit(0, samples_.size());
+  if (!whole.valid || !(whole.slope < 0) || whole.r2 < kDecayFit) return false;
+  // The rate in each half of the window (they share the middle sample).
+  const std::size_t half = (samples_.size() - 1) / 2;
+  const LogFit first = log_fit(0, half + 1), second = log_fit(half, 2 * half + 1);
+  if (!first.valid || !second.valid || !(first.slope < 0) || !(second.slope < 0)) return false;
+  // ln P falls by `drop` over the next half window at the second half's rate, and by `ratio`
+  // times the previous half's fall in each half after that: a rate slowing geometrically,
+  // which is faster than a creeping packing's rate slows and slower than a settling one's.
+  const double need = std::log(samples_.back() / spec_.pressure_floor);
+  if (!(need > 0)) return false;
+  const double drop = -second.slope * static_cast<double>(half);
+  const double ratio = second.slope / first.slope;
+  double halves;  // half windows until the floor
+  if (ratio >= 1) {
+    halves = need / drop;
+  } else {
+    const double reachable = drop * ratio / (1 - ratio);
+    if (!(reachable > need)) return false;
+    // log1p: the ratio of a steady fall is 1 to within rounding.
+    halves = std::log1p(-need * (1 - ratio) / (drop * ratio)) / std::log1p(-(1 - ratio));
+  }
+  const double steps_to_floor =
+      halves * static_cast<double>(half) * static_cast<double>(sample_every_);
+  return steps_to_floor <=
+             static_cast<double>(spec_.certain_horizon) * static_cast<double>(spec_.window) &&
+         static_cast<double>(steps_) + steps_to_floor <= static_cast<double>(spec_.max_steps);
 }
 
 }  // namespace jamlab

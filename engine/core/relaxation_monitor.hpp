@@ -17,6 +17,15 @@
 // pressure floor before relax.max_steps. Either way the run without the rule would end with the
 // same classification unless the network changes its rigidity after a whole window without
 // doing so; docs/performance.md measures how often that happens.
+// With relax.certain_horizon = h as well (damped MD only), it stops as unjammed, whatever the
+// network, a pressure that falls on an exponential over the window whose rate, slowing from
+// the window's first half to its second as it slowed there, still takes it to the floor within
+// h windows. Frictional packings that creep to zero pressure pass Maxwell's count (Z about 4.3
+// against 4 at mu = 0.3), so the hypostatic rule never sees them; a jammed packing settling
+// onto its pressure slows its fall faster than that and is projected to stop above the floor,
+// unless its plateau lies within the fall the horizon projects (relaxation_monitor_test.cpp).
+// The projection is kept short because it is an extrapolation: on 2,119 damped-MD relaxations
+// replayed from their thermo logs, the nearest one that ended jammed was stopped from h = 9 on.
 #include <deque>
 #include <functional>
 
@@ -33,7 +42,8 @@ class RelaxationMonitor {
     kCreep,
     kExhausted,
     kCertainJammed,
-    kCertainUnjammed
+    kCertainUnjammed,
+    kCertainFall  // unjammed: the pressure is projected to reach the floor (certain_horizon)
   };
   static constexpr double kDecayFit = 0.98;
 
@@ -64,6 +74,16 @@ class RelaxationMonitor {
   std::size_t rigid_samples_ = 0;       // consecutive samples that passed it
   // The window's pressures on an exponential that reaches the floor before max_steps.
   bool decays_to_floor() const;
+  // The window's pressures falling at a slowing rate that reaches the floor within
+  // relax.certain_horizon windows.
+  bool falls_to_floor_soon() const;
+  struct LogFit {
+    bool valid = false;
+    double slope = 0;  // of ln P per sample
+    double r2 = 0;
+  };
+  // Least squares of ln P on samples_[from, to) against their index.
+  LogFit log_fit(std::size_t from, std::size_t to) const;
 };
 
 }  // namespace jamlab

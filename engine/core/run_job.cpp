@@ -181,6 +181,15 @@ void relax_with_damped_md(System& sys, const Particles& p, const RelaxSpec& spec
     const bool jammed = verdict == V::kCertainJammed;
     out.classification = jammed ? Classification::jammed : Classification::unjammed;
     out.message = certain_message(jammed, last_count, monitor, spec);
+  } else if (verdict == V::kCertainFall) {
+    out.classification = Classification::unjammed;
+    out.message =
+        "certain (relax.stop_when_certain, relax.certain_horizon = " +
+        std::to_string(spec.certain_horizon) + "): pressure falling from " +
+        std::to_string(monitor.window_first()) + " to " + std::to_string(monitor.window_last()) +
+        " Pa over the window, projected to reach the floor " + std::to_string(spec.pressure_floor) +
+        " Pa within " + std::to_string(spec.certain_horizon) + " windows; now " +
+        rigidity_text(last_count);
   } else if (verdict == V::kCreep) {
     out.classification = Classification::unjammed;
     out.message = "creep (relax.stop_on_creep): hypostatic over the whole window, now " +

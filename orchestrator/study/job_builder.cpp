@@ -44,6 +44,8 @@ namespace jamlab::orch {
 nlohmann::json probe_history(const Stage& stage, nlohmann::json history_spec) {
   if (stage.kind != "bisection" || !stage.bisection.stop_when_certain) return history_spec;
   set_dotted(history_spec, "protocol.relax.stop_when_certain", true);
+  if (stage.bisection.certain_horizon > 0)
+    set_dotted(history_spec, "protocol.relax.certain_horizon", stage.bisection.certain_horizon);
   return canonicalize(history_spec);
 }
 

@@ -42,6 +42,9 @@ struct BisectionStage {
   bool branch_lo = false;
   // Probes stop relaxing once their answer is certain (protocol.relax.stop_when_certain).
   bool stop_when_certain = false;
+  // With stop_when_certain: protocol.relax.certain_horizon of the probes (0: not set), which
+  // also stops, as unjammed, a falling pressure projected to the floor within that many windows.
+  int certain_horizon = 0;
   JammedCriterion jammed;
 };
 

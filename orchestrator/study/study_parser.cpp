@@ -231,6 +231,13 @@ void parse_bisection(JsonFields& st, Stage& stage) {
   b.branching = st.boolean("branching", b.branching);
   b.branch_lo = st.boolean("branch_lo", b.branch_lo);
   b.stop_when_certain = st.boolean("stop_when_certain", b.stop_when_certain);
+  if (auto v = st.maybe_integer("certain_horizon", 1, 100)) {
+    b.certain_horizon = static_cast<int>(*v);
+    if (!b.stop_when_certain)
+      st.problem("certain_horizon", describe(*v) +
+                                        " extends stop_when_certain's rules, so it needs "
+                                        "\"stop_when_certain\": true");
+  }
   if (b.branch_lo && !(b.branching && b.verify_bracket))
     st.problem("branch_lo",
                "needs branching and verify_bracket (it branches the verify round's "

@@ -118,6 +118,23 @@ TEST(JobParse, TypeAndKeyErrorsNameTheField) {
         j["protocol"]["relax"] = {{"certain_tolerance", 2}};
       },
       "protocol.relax.certain_tolerance", "2");
+  expect_refused(
+      [](auto& j) {
+        j["protocol"]["relax"] = {{"certain_horizon", 3}};
+      },
+      "protocol.relax.certain_horizon", "stop_when_certain");
+  expect_refused(
+      [](auto& j) {
+        j["scene"]["friction"] = 0;
+        j["protocol"]["relax"] = {
+            {"method", "fire"}, {"stop_when_certain", true}, {"certain_horizon", 3}};
+      },
+      "protocol.relax.certain_horizon", "damped_md");
+  expect_refused(
+      [](auto& j) {
+        j["protocol"]["relax"] = {{"stop_when_certain", true}, {"certain_horizon", -1}};
+      },
+      "protocol.relax.certain_horizon", "-1");
   expect_refused([](auto& j) { j["scene"]["n"] = 100000000; }, "scene.n", "GB");
 }
 

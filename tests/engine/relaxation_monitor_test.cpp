@@ -164,5 +164,53 @@ TEST(RelaxationMonitorCertain, NoCertaintyWhileTheNetworkChangesOrThePressureIsN
   EXPECT_NE(run(s, moving, never).first, V::kCertainJammed);
 }
 
+// certain_horizon: a rigid network (never hypostatic) whose pressure falls. With a window of
+// 20 samples the halves are 10 samples each.
+RelaxSpec horizon_spec(int windows) {
+  RelaxSpec s = certain_spec();
+  s.certain_horizon = windows;
+  return s;
+}
+
+TEST(RelaxationMonitorCertain, AFallingPressureProjectedToTheFloorWithinTheHorizonIsUnjammed) {
+  // 1e3 exp(-0.1 s) falls by 1 in ln P per half window at an unchanging rate, so the floor
+  // 1e-6 is 10 ln(P / 1e-6) steps away: within 3 windows (60 steps) once ln(P / 1e-6) <= 6,
+  // from s = (ln 1e9 - 6) / 0.1 = 147.2 on. The network passes the count throughout.
+  const auto fall = [](long long s) { return 1e3 * std::exp(-0.1 * static_cast<double>(s)); };
+  const auto [v, step] = run(horizon_spec(3), fall, never);
+  EXPECT_EQ(v, V::kCertainFall);
+  EXPECT_EQ(step, 148);
+  // A longer horizon stops it sooner: 6 windows from ln(P / 1e-6) <= 12, s >= 87.2.
+  EXPECT_EQ(run(horizon_spec(6), fall, never), std::make_pair(V::kCertainFall, 88LL));
+  // Without the horizon a rigid network is never projected: the hypostatic rule alone applies.
+  EXPECT_EQ(run(horizon_spec(0), fall, never).first, V::kExhausted);
+}
+
+TEST(RelaxationMonitorCertain, APressureSettlingFarAboveTheFloorIsNotProjectedToIt) {
+  // P_inf + 1e4 exp(-0.1 s): ln P falls at nearly the full rate while P >> P_inf, then its fall
+  // slows faster than the projection allows, and the rigid network ends certain-jammed.
+  for (double plateau : {10.0, 1e-2}) {  // 1e7 and 1e4 times the floor
+    const auto settle = [plateau](long long s) {
+      return plateau + 1e4 * std::exp(-0.1 * static_cast<double>(s));
+    };
+    EXPECT_EQ(run(horizon_spec(3), settle, never).first, V::kCertainJammed) << plateau;
+  }
+  // The rule's limit: a plateau within the fall the horizon projects (here e^6 = 400 times the
+  // floor) is reached only after the projection has fired, so it is taken for the floor. That
+  // is why the horizon is a few windows: real jammed packings settle far above the floor.
+  const auto near = [](long long s) {
+    return 1e-5 + 1e4 * std::exp(-0.1 * static_cast<double>(s));
+  };
+  EXPECT_EQ(run(horizon_spec(3), near, never).first, V::kCertainFall);
+}
+
+TEST(RelaxationMonitorCertain, TheHorizonIsDampedMdOnly) {
+  // FIRE's pressure near phi_c falls in jammed packings too (docs/performance.md).
+  RelaxSpec s = horizon_spec(3);
+  s.method = contract::RelaxMethod::fire;
+  const auto fall = [](long long t) { return 1e3 * std::exp(-0.1 * static_cast<double>(t)); };
+  EXPECT_EQ(run(s, fall, never).first, V::kExhausted);
+}
+
 }  // namespace
 }  // namespace jamlab

@@ -329,6 +329,37 @@ TEST(Fire, StopWhenCertainGivesTheSameAnswerSooner) {
   EXPECT_TRUE(far.message.empty()) << far.message;
 }
 
+// Frictional grains at phi = 0.57, below this start's phi_c: the pressure falls to zero over
+// about 6,300 steps. relax.certain_horizon stops it as unjammed once the falling pressure is
+// projected to the floor within 3 windows, before the hypostatic rule of stop_when_certain
+// would. Above phi_c the horizon never fires, so a jammed run is that of stop_when_certain.
+TEST(DampedMd, CertainHorizonStopsAFallingPressureSoonerWithTheSameAnswer) {
+  test::TempDir dir;
+  auto job = [](double phi, bool certain, int horizon) {
+    nlohmann::json j = grain_job(300, phi, 0.3);
+    j["protocol"]["relax"] = {{"window", 1000}, {"max_steps", 20000}};
+    if (certain) j["protocol"]["relax"]["stop_when_certain"] = true;
+    if (horizon > 0) j["protocol"]["relax"]["certain_horizon"] = horizon;
+    return parse_job(j);
+  };
+  const RunOutcome plain = run_job(job(0.57, false, 0), dir / "plain");
+  const RunOutcome certain = run_job(job(0.57, true, 0), dir / "certain");
+  const RunOutcome horizon = run_job(job(0.57, true, 3), dir / "horizon");
+  ASSERT_EQ(plain.classification, contract::Classification::unjammed);
+  ASSERT_EQ(plain.status, contract::ResultStatus::converged);
+  EXPECT_EQ(horizon.classification, plain.classification);
+  EXPECT_EQ(horizon.status, contract::ResultStatus::converged);
+  EXPECT_NE(horizon.message.find("certain_horizon = 3"), std::string::npos) << horizon.message;
+  EXPECT_GT(horizon.pressure, 0);  // stopped on its way down, not at the floor
+  EXPECT_LT(horizon.relax_steps * 3, plain.relax_steps);
+  EXPECT_LT(horizon.relax_steps, certain.relax_steps);
+  const RunOutcome jammed = run_job(job(0.59, true, 3), dir / "jammed");
+  const RunOutcome jammed_certain = run_job(job(0.59, true, 0), dir / "jammed_certain");
+  ASSERT_EQ(jammed.classification, contract::Classification::jammed);
+  EXPECT_EQ(jammed.relax_steps, jammed_certain.relax_steps);
+  EXPECT_EQ(jammed.pressure, jammed_certain.pressure);
+}
+
 }  // namespace
 }  // namespace jamlab
 

@@ -414,6 +414,22 @@ TEST(Scheduler, StopWhenCertainReachesTheProbesOnly) {
             0);
 }
 
+TEST(Scheduler, CertainHorizonReachesTheProbesBesideStopWhenCertain) {
+  json s = test::small_study();
+  s["stages"][0]["stop_when_certain"] = true;
+  s["stages"][0]["certain_horizon"] = 3;
+  Harness h(s);
+  FakeExecutor exec(test::fake_ok);
+  h.run(exec);
+  EXPECT_GT(h.scalar("SELECT COUNT(*) FROM v_jobs WHERE role='probe'"), 0);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM v_jobs WHERE role='probe' AND"
+                     " json_extract(spec, '$.protocol.relax.certain_horizon') IS NOT 3"),
+            0);
+  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM v_jobs WHERE role='scaling' AND"
+                     " json_extract(spec, '$.protocol.relax.certain_horizon') IS NOT NULL"),
+            0);
+}
+
 TEST(Scheduler, ContradictionsCountInTheEnsemble) {
   json s = test::small_study();
   s["base"]["scene"]["force_law"] = "hertz_mindlin";

@@ -238,6 +238,16 @@ TEST(StudyValidation, WrongType) {
   expect_problem(s, {"stages[1].lo", "\"0.55\"", "must be a number"});
 }
 
+TEST(StudyValidation, CertainHorizonNeedsStopWhenCertain) {
+  json s = valid();
+  s["stages"][1]["certain_horizon"] = 3;
+  expect_problem(s, {"stages[1].certain_horizon", "3", "\"stop_when_certain\": true"});
+  s["stages"][1]["stop_when_certain"] = true;
+  EXPECT_EQ(parse_study(s).stages[1].bisection.certain_horizon, 3);
+  s["stages"][1]["certain_horizon"] = 0;
+  expect_problem(s, {"stages[1].certain_horizon", "0"});
+}
+
 TEST(StudyValidation, WrongTypeForInteger) {
   json s = valid();
   s["stages"][1]["max_probes"] = 2.5;
