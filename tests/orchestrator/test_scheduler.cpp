@@ -398,23 +398,7 @@ TEST(Scheduler, EnsembleIdsFollowTheirKeysNotWhoFinishesFirst) {
             "emulsion_linear,hertz_mindlin");
 }
 
-TEST(Scheduler, StopWhenCertainReachesTheProbesOnly) {
-  json s = test::small_study();
-  s["stages"][0]["stop_when_certain"] = true;
-  Harness h(s);
-  FakeExecutor exec(test::fake_ok);
-  h.run(exec);
-  EXPECT_GT(h.scalar("SELECT COUNT(*) FROM v_jobs WHERE role='probe'"), 0);
-  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM v_jobs WHERE role='probe' AND"
-                     " json_extract(spec, '$.protocol.relax.stop_when_certain') IS NOT 1"),
-            0);
-  EXPECT_GT(h.scalar("SELECT COUNT(*) FROM v_jobs WHERE role='scaling'"), 0);
-  EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM v_jobs WHERE role='scaling' AND"
-                     " json_extract(spec, '$.protocol.relax.stop_when_certain') IS NOT NULL"),
-            0);
-}
-
-TEST(Scheduler, CertainHorizonReachesTheProbesBesideStopWhenCertain) {
+TEST(Scheduler, StopWhenCertainAndItsHorizonReachTheProbesOnly) {
   json s = test::small_study();
   s["stages"][0]["stop_when_certain"] = true;
   s["stages"][0]["certain_horizon"] = 3;
@@ -423,10 +407,13 @@ TEST(Scheduler, CertainHorizonReachesTheProbesBesideStopWhenCertain) {
   h.run(exec);
   EXPECT_GT(h.scalar("SELECT COUNT(*) FROM v_jobs WHERE role='probe'"), 0);
   EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM v_jobs WHERE role='probe' AND"
-                     " json_extract(spec, '$.protocol.relax.certain_horizon') IS NOT 3"),
+                     " (json_extract(spec, '$.protocol.relax.stop_when_certain') IS NOT 1 OR"
+                     "  json_extract(spec, '$.protocol.relax.certain_horizon') IS NOT 3)"),
             0);
+  EXPECT_GT(h.scalar("SELECT COUNT(*) FROM v_jobs WHERE role='scaling'"), 0);
   EXPECT_EQ(h.scalar("SELECT COUNT(*) FROM v_jobs WHERE role='scaling' AND"
-                     " json_extract(spec, '$.protocol.relax.certain_horizon') IS NOT NULL"),
+                     " (json_extract(spec, '$.protocol.relax.stop_when_certain') IS NOT NULL OR"
+                     "  json_extract(spec, '$.protocol.relax.certain_horizon') IS NOT NULL)"),
             0);
 }
 
