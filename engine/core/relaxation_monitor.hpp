@@ -24,7 +24,7 @@
 // against 4 at mu = 0.3), so the hypostatic rule never sees them; a jammed packing settling
 // onto its pressure slows its fall faster than that and is projected to stop above the floor,
 // unless its plateau lies within the fall the horizon projects (relaxation_monitor_test.cpp).
-// The projection is kept short because it is an extrapolation: on 2,119 damped-MD relaxations
+// The projection is kept short because it is an extrapolation: on 2,123 damped-MD relaxations
 // replayed from their thermo logs, the nearest one that ended jammed was stopped from h = 9 on.
 #include <deque>
 #include <functional>
