@@ -24,8 +24,10 @@
 // against 4 at mu = 0.3), so the hypostatic rule never sees them; a jammed packing settling
 // onto its pressure slows its fall faster than that and is projected to stop above the floor,
 // unless its plateau lies within the fall the horizon projects (relaxation_monitor_test.cpp).
-// The projection is kept short because it is an extrapolation: on 2,123 damped-MD relaxations
-// replayed from their thermo logs, the nearest one that ended jammed was stopped from h = 9 on.
+// The projection is kept short because it is an extrapolation. Replayed on the thermo logs of
+// 2,123 damped-MD relaxations (tools/bench/horizon-replay), it stopped none that converged
+// jammed up to h = 15, but from h = 3 on some that relax.max_steps had ended while their
+// pressure still fell, which the run without it calls jammed.
 #include <deque>
 #include <functional>
 
