@@ -140,9 +140,20 @@ class VelocityVerlet {
     const double s = new_edge > 0 ? new_edge / sys.box.edge : 1.0;
     if (new_edge > 0) sys.box.edge = new_edge;
     const PeriodicBox box = sys.box;
-    for (std::size_t i = 0; i < n; ++i) kick_drift(p, i, h, new_edge > 0, s, box);
+    // The rebuild test's displacements are taken in the drift, while each position is in
+    // registers; the same arithmetic as NeighbourList::needs_rebuild, so the same verdicts.
+    const double budget2 = sys.list.displacement_budget2(p, box);
+    double worst2 = 0;
+    if (budget2 >= 0) {
+      for (std::size_t i = 0; i < n; ++i) {
+        kick_drift(p, i, h, new_edge > 0, s, box);
+        worst2 = std::max(worst2, sys.list.displacement2(i, p.pos[i], box));
+      }
+    } else {
+      for (std::size_t i = 0; i < n; ++i) kick_drift(p, i, h, new_edge > 0, s, box);
+    }
     StepReport r;
-    r.rebuilt = refresh_list(sys);
+    r.rebuilt = budget2 < 0 || worst2 > budget2 ? refresh_list(sys, true) : false;
     r.tally = compute_contact_forces(
         p, sys.box, sys.list, Law::kTangential ? &sys.history : nullptr, law_, dt_, &buffers_);
     KickSums k;

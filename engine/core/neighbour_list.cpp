@@ -121,10 +121,7 @@ double NeighbourList::displacement_budget2(const Particles& p, const PeriodicBox
 double NeighbourList::max_displacement2(const Particles& p, const PeriodicBox& box, std::size_t lo,
                                         std::size_t hi) const {
   double worst = 0;
-  for (std::size_t i = lo; i < hi; ++i) {
-    const Vec3 d = box.minimum_image(p.pos[i] - reference_[i] * box.edge);
-    worst = std::max(worst, dot(d, d));
-  }
+  for (std::size_t i = lo; i < hi; ++i) worst = std::max(worst, displacement2(i, p.pos[i], box));
   return worst;
 }
 

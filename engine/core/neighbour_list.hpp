@@ -31,6 +31,13 @@ class NeighbourList {
   double displacement_budget2(const Particles& p, const PeriodicBox& box) const;
   double max_displacement2(const Particles& p, const PeriodicBox& box, std::size_t lo,
                            std::size_t hi) const;
+  // Squared displacement of particle i, now at `pos`, since the build; for a budget >= 0 only
+  // (before the first build there is no reference). The drift takes it while the position is
+  // in registers, instead of a pass of its own.
+  double displacement2(std::size_t i, const Vec3& pos, const PeriodicBox& box) const {
+    const Vec3 d = box.minimum_image(pos - reference_[i] * box.edge);
+    return dot(d, d);
+  }
 
   double skin() const { return skin_; }
   void set_skin(double s) { skin_ = s; }
