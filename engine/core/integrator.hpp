@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "core/pair_kernel.hpp"
@@ -87,11 +88,7 @@ class VelocityVerlet {
       const std::size_t lo = split_ready ? buffers_.begin(t) : n * t / threads;
       const std::size_t hi = split_ready ? buffers_.end(t) : n * (t + 1) / threads;
       ThreadPartial& mine = partials_[t];
-      for (std::size_t i = lo; i < hi; ++i) {
-        claim_ahead(p.pos, i, hi);
-        kick_drift(p, i, h, new_edge > 0, s, box);
-      }
-      if (budget2 >= 0) mine.displacement2 = sys.list.max_displacement2(p, box, lo, hi);
+      mine.displacement2 = drift_range<true>(sys, lo, hi, h, new_edge > 0, s, box, budget2);
 #pragma omp barrier
       // Every thread reaches the same verdict from the shared partials, so the serial block
       // and its barrier are paid only in the steps that rebuild the list (a few per hundred).
@@ -140,18 +137,8 @@ class VelocityVerlet {
     const double s = new_edge > 0 ? new_edge / sys.box.edge : 1.0;
     if (new_edge > 0) sys.box.edge = new_edge;
     const PeriodicBox box = sys.box;
-    // The rebuild test's displacements are taken in the drift, while each position is in
-    // registers; the same arithmetic as NeighbourList::needs_rebuild, so the same verdicts.
     const double budget2 = sys.list.displacement_budget2(p, box);
-    double worst2 = 0;
-    if (budget2 >= 0) {
-      for (std::size_t i = 0; i < n; ++i) {
-        kick_drift(p, i, h, new_edge > 0, s, box);
-        worst2 = std::max(worst2, sys.list.displacement2(i, p.pos[i], box));
-      }
-    } else {
-      for (std::size_t i = 0; i < n; ++i) kick_drift(p, i, h, new_edge > 0, s, box);
-    }
+    const double worst2 = drift_range<false>(sys, 0, n, h, new_edge > 0, s, box, budget2);
     StepReport r;
     r.rebuilt = budget2 < 0 || worst2 > budget2 ? refresh_list(sys, true) : false;
     r.tally = compute_contact_forces(
@@ -164,6 +151,29 @@ class VelocityVerlet {
     ++sys.step;
     sys.time += dt_;
     return r;
+  }
+
+  // First half kick and drift of particles [lo, hi); returns their largest squared
+  // displacement since the list's build (0 when budget2 < 0: a rebuild is due anyway). The
+  // rebuild test is taken here, while each position is in registers, rather than in a pass of
+  // its own; the arithmetic is NeighbourList::needs_rebuild's, so the verdicts are the same.
+  // kClaim: ask for the lines ahead (claim_ahead), for a thread whose neighbour read them.
+  template <bool kClaim>
+  double drift_range(System& sys, std::size_t lo, std::size_t hi, double h, bool shrink, double s,
+                     const PeriodicBox& box, double budget2) const {
+    Particles& p = sys.particles;
+    double worst2 = 0;
+    // One loop for each case: a test inside the loop cost the frictionless step its gain.
+    auto drift = [&](auto measured) {
+      for (std::size_t i = lo; i < hi; ++i) {
+        if constexpr (kClaim) claim_ahead(p.pos, i, hi);
+        kick_drift(p, i, h, shrink, s, box);
+        if constexpr (decltype(measured)::value)
+          worst2 = std::max(worst2, sys.list.displacement2(i, p.pos[i], box));
+      }
+    };
+    budget2 >= 0 ? drift(std::true_type{}) : drift(std::false_type{});
+    return worst2;
   }
 
   // First half kick and drift of particle i, remapped affinely by s into a shrunk box.

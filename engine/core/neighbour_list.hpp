@@ -25,15 +25,15 @@ class NeighbourList {
   // True once some pair not in the list might touch: twice the largest non-affine
   // displacement plus the affine shrink of the largest list cutoff exceeds the skin.
   bool needs_rebuild(const Particles& p, const PeriodicBox& box) const;
-  // The same test in two halves, so that threads can share the O(N) part: the squared
-  // displacement each particle may have before a rebuild is due in this box (negative: due
-  // now), and the largest squared displacement since the build over particles [lo, hi).
+  // The same test in parts, so that the integrator can take the O(N) part in its drift: the
+  // squared displacement each particle may have before a rebuild is due in this box
+  // (negative: due now), the largest squared displacement since the build over particles
+  // [lo, hi), and one particle's.
   double displacement_budget2(const Particles& p, const PeriodicBox& box) const;
   double max_displacement2(const Particles& p, const PeriodicBox& box, std::size_t lo,
                            std::size_t hi) const;
   // Squared displacement of particle i, now at `pos`, since the build; for a budget >= 0 only
-  // (before the first build there is no reference). The drift takes it while the position is
-  // in registers, instead of a pass of its own.
+  // (before the first build there is no reference).
   double displacement2(std::size_t i, const Vec3& pos, const PeriodicBox& box) const {
     const Vec3 d = box.minimum_image(pos - reference_[i] * box.edge);
     return dot(d, d);
