@@ -164,6 +164,7 @@ ProtocolSpec parse_protocol(JsonFields f, const SceneSpec& scene, const std::str
     p.relax.stop_when_certain = r.boolean("stop_when_certain", false);
     p.relax.certain_tolerance = r.number("certain_tolerance", 1e-2, 0, 1, true, false);
     p.relax.certain_horizon = static_cast<int>(r.integer("certain_horizon", 0, 0, 100));
+    p.relax.dt_fraction = r.maybe_number("dt_fraction", Range{0, 10, true, false}).value_or(0);
     if (p.relax.certain_horizon > 0 &&
         !(p.relax.stop_when_certain && p.relax.method == RelaxMethod::damped_md))
       r.problem("certain_horizon",
@@ -294,6 +295,8 @@ nlohmann::json JobSpec::resolved() const {
                    {"stop_when_certain", p.relax.stop_when_certain},
                    {"certain_tolerance", p.relax.certain_tolerance},
                    {"certain_horizon", p.relax.certain_horizon}};
+    // Only when set, so that the jobs of every study written before it keep their spec.
+    if (p.relax.dt_fraction > 0) pr["relax"]["dt_fraction"] = p.relax.dt_fraction;
   } else {
     pr["steps"] = p.steps;
   }

@@ -307,7 +307,7 @@ struct RunState {
         heartbeat(dir, sys.step),
         meta{dt, j.resolved().dump()},
         friction(j.scene.frictional() ? j.scene.friction : 0.0) {
-    out.dt = dt;
+    out.dt = out.relax_dt = dt;
     out.t_ref = t_ref;
     out.rate = rate.at_edge(target_edge);
     dump.write(sys);
@@ -334,6 +334,20 @@ struct RunState {
     out.checkpoints.push_back({phi, sys.step, name});
   }
   bool yielded() const { return hooks.yield && hooks.yield->load(); }
+  // From here on the relaxation's time step. Velocity Verlet's steps are self-contained (both
+  // half kicks inside one step), so the step may change between two of them; the springs
+  // integrate each step over its own dt.
+  void use_relax_dt() {
+    const double fraction = job.protocol.relax.dt_fraction;
+    out.relax_dt = fraction > 0 ? fraction * t_ref : dt;
+    if (out.relax_dt == vv.dt()) return;
+    vv.set_dt(out.relax_dt);
+    guard.set_dt(out.relax_dt);
+    spdlog::info(
+        "relaxation at dt = {:.4g} s = {:.4g} t_ref (relax.dt_fraction); omega dt = {:.3g} "
+        "at xi = 0.01 R",
+        out.relax_dt, fraction, omega_dt(job.scene, out.relax_dt, 0.01));
+  }
 
   const JobSpec& job;
   const Law& law;
@@ -438,6 +452,7 @@ class RelaxationStage {
   explicit RelaxationStage(RunState<Law>& r) : r_(r) {}
   void run() {
     const RelaxSpec& spec = r_.job.protocol.relax;
+    r_.use_relax_dt();
     auto rigidity = [&]() {
       return measure::count_rigidity(snapshot(r_.sys, r_.law, r_.friction));
     };
@@ -489,7 +504,7 @@ void record_packing(RunState<Law>& r) {
     if (p.rotational()) out.extras.omega[i] = {p.omega[i].x, p.omega[i].y, p.omega[i].z};
     out.extras.force[i] = {p.force[i].x, p.force[i].y, p.force[i].z};
   }
-  out.omega_dt_end = stiffest_mode_omega(sys, r.law) * r.dt;
+  out.omega_dt_end = stiffest_mode_omega(sys, r.law) * r.vv.dt();
   out.potential_energy = contact_energy(sys, r.law);
 }
 

@@ -35,6 +35,7 @@ struct RunOutcome {
   long long list_builds = 0;
   double wall_time = 0;      // [s]
   double dt = 0, t_ref = 0;  // time step and reference time [s]
+  double relax_dt = 0;       // time step of the relaxation [s] (dt unless relax.dt_fraction)
   RateReadings rate;         // the compression rate in all units, at the target box edge
   double time = 0;           // simulated time at the end [s]
   double phi = 0, edge = 0;  // final volume fraction and box edge [m]

@@ -22,6 +22,8 @@ class StabilityGuard {
   // omega_max from stiffest_mode_omega(): beyond 2 / dt the integration cannot be trusted,
   // even when frictional sliding keeps it from blowing up.
   void check_time_step(double omega_max, long long step) const;
+  // The time step of the steps checked from now on [s] (relax.dt_fraction).
+  void set_dt(double dt) { dt_ = dt; }
 
  private:
   double max_ratio_, min_radius_, dt_;

@@ -36,6 +36,7 @@ void put_run_record(nlohmann::json& r, const JobSpec& job, const RunOutcome& out
   r["compression_steps"] = out.compression_steps;
   r["relax_steps"] = out.relax_steps;
   r["dt"] = out.dt;
+  r["relax_dt"] = out.relax_dt;
   r["t_ref"] = out.t_ref;
   put_rate(r, job, out);
   r["time"] = out.time;

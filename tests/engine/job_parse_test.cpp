@@ -135,6 +135,16 @@ TEST(JobParse, TypeAndKeyErrorsNameTheField) {
         j["protocol"]["relax"] = {{"stop_when_certain", true}, {"certain_horizon", -1}};
       },
       "protocol.relax.certain_horizon", "-1");
+  expect_refused(
+      [](auto& j) {
+        j["protocol"]["relax"] = {{"dt_fraction", 0}};
+      },
+      "protocol.relax.dt_fraction", "0");
+  expect_refused(
+      [](auto& j) {
+        j["protocol"]["relax"] = {{"dt_fraction", 20}};
+      },
+      "protocol.relax.dt_fraction", "20");
   expect_refused([](auto& j) { j["scene"]["n"] = 100000000; }, "scene.n", "GB");
 }
 

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -358,6 +359,44 @@ TEST(DampedMd, CertainHorizonStopsAFallingPressureSoonerWithTheSameAnswer) {
   ASSERT_EQ(jammed.classification, contract::Classification::jammed);
   EXPECT_EQ(jammed.relax_steps, jammed_certain.relax_steps);
   EXPECT_EQ(jammed.pressure, jammed_certain.pressure);
+}
+
+// relax.dt_fraction: a compression at a small step, then the relaxation at a five times
+// larger one. The compression is the same trajectory as without it (the thermo rows agree bit
+// for bit up to its last step), the relaxation takes several times fewer steps, and the packing
+// it reaches is the same: one classification, the pressure within a percent.
+TEST(DampedMd, RelaxDtFractionChangesTheStepOnlyAfterTheCompression) {
+  test::TempDir dir;
+  auto job = [](double relax_fraction) {
+    nlohmann::json j = grain_job(300, 0.59, 0.3);
+    j["protocol"]["dt_fraction"] = 0.02;
+    j["protocol"]["relax"] = {{"window", 500}, {"max_steps", 100000}};
+    if (relax_fraction > 0) j["protocol"]["relax"]["dt_fraction"] = relax_fraction;
+    return parse_job(j);
+  };
+  const RunOutcome small = run_job(job(0), dir / "small");
+  const RunOutcome large = run_job(job(0.1), dir / "large");
+  ASSERT_EQ(small.status, contract::ResultStatus::converged) << small.message;
+  ASSERT_EQ(large.status, contract::ResultStatus::converged) << large.message;
+  EXPECT_EQ(large.dt, small.dt);
+  EXPECT_EQ(small.relax_dt, small.dt);
+  EXPECT_DOUBLE_EQ(large.relax_dt, 0.1 * large.t_ref);
+  EXPECT_DOUBLE_EQ(large.relax_dt, 5 * large.dt);
+  ASSERT_EQ(large.compression_steps, small.compression_steps);
+  const auto rows_to = [](const std::string& path, long long last_step) {
+    std::ifstream in(path);
+    std::string line, kept;
+    std::getline(in, line);  // header
+    while (std::getline(in, line) && std::stoll(line.substr(0, line.find(','))) <= last_step)
+      kept += line + "\n";
+    return kept;
+  };
+  const std::string compressed = rows_to(dir / "small/thermo.csv", small.compression_steps);
+  EXPECT_GT(std::count(compressed.begin(), compressed.end(), '\n'), 10);
+  EXPECT_EQ(rows_to(dir / "large/thermo.csv", large.compression_steps), compressed);
+  EXPECT_LT(2 * large.relax_steps, small.relax_steps);
+  EXPECT_EQ(large.classification, small.classification);
+  EXPECT_NEAR(large.pressure / small.pressure, 1.0, 0.01);
 }
 
 }  // namespace
