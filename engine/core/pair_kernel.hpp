@@ -104,17 +104,22 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
 // cache the extra loads cost up to a quarter (1e3: 15.7 M to 11.9 M). docs/performance.md.
 constexpr std::size_t kPrefetchFrom = 50000;
 
-// accumulate_rows, with the prefetch from kPrefetchFrom particles on.
+// accumulate_rows, with the prefetch from kPrefetchFrom particles on, and at any size in a
+// thread whose rows reach a later thread's particles: those lines sit in the other core's
+// cache, written there in its drift and kicks, and each read of one waits a round trip
+// between the cores unless it was asked for ahead (docs/performance.md).
 template <class Law>
 ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
                                      const NeighbourList& nl, TangentialHistory* history,
                                      const Law& law, double dt, std::size_t begin, std::size_t end,
                                      Vec3* force, Vec3* torque,
                                      const SpillSink& sink = SpillSink{}) {
-  return p.size() >= kPrefetchFrom ? accumulate_rows<Law, true>(p, box, nl, history, law, dt, begin,
-                                                                end, force, torque, sink)
-                                   : accumulate_rows<Law, false>(p, box, nl, history, law, dt,
-                                                                 begin, end, force, torque, sink);
+  const bool reads_later_thread = sink.own_end < p.size();
+  return p.size() >= kPrefetchFrom || reads_later_thread
+             ? accumulate_rows<Law, true>(p, box, nl, history, law, dt, begin, end, force, torque,
+                                          sink)
+             : accumulate_rows<Law, false>(p, box, nl, history, law, dt, begin, end, force, torque,
+                                           sink);
 }
 
 // Thread t's share, called by every thread of a parallel region: the contact forces of its
