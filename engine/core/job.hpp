@@ -49,9 +49,10 @@ struct RelaxSpec {
   // With stop_when_certain and damped MD: windows within which a falling pressure, whatever
   // the network, must be projected to reach the floor to stop as unjammed; 0 turns it off.
   int certain_horizon = 0;
-  // Time step of the relaxation as a fraction of t_ref; 0: the compression's. A fast
-  // compression needs a small step for its violent collisions; the relaxation at constant
-  // volume that follows does not, and at the small step it pays for every unit of damped time.
+  // Time step of the relaxation as a fraction of t_ref; 0: the compression's. For relaxations
+  // that start from rest (a packing read from a file): one that a fast compression leaves in
+  // motion needs the compression's small step, which the answers near phi_c show
+  // (docs/job-reference.md, Time step and stability).
   double dt_fraction = 0;
 };
 

@@ -135,16 +135,12 @@ TEST(JobParse, TypeAndKeyErrorsNameTheField) {
         j["protocol"]["relax"] = {{"stop_when_certain", true}, {"certain_horizon", -1}};
       },
       "protocol.relax.certain_horizon", "-1");
-  expect_refused(
-      [](auto& j) {
-        j["protocol"]["relax"] = {{"dt_fraction", 0}};
-      },
-      "protocol.relax.dt_fraction", "0");
-  expect_refused(
-      [](auto& j) {
-        j["protocol"]["relax"] = {{"dt_fraction", 20}};
-      },
-      "protocol.relax.dt_fraction", "20");
+  for (int bad : {0, 20})
+    expect_refused(
+        [bad](auto& j) {
+          j["protocol"]["relax"] = {{"dt_fraction", bad}};
+        },
+        "protocol.relax.dt_fraction", std::to_string(bad));
   expect_refused([](auto& j) { j["scene"]["n"] = 100000000; }, "scene.n", "GB");
 }
 
