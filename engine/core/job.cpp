@@ -165,6 +165,13 @@ ProtocolSpec parse_protocol(JsonFields f, const SceneSpec& scene, const std::str
     p.relax.certain_tolerance = r.number("certain_tolerance", 1e-2, 0, 1, true, false);
     p.relax.certain_horizon = static_cast<int>(r.integer("certain_horizon", 0, 0, 100));
     p.relax.dt_fraction = r.maybe_number("dt_fraction", Range{0, 10, true, false}).value_or(0);
+    p.relax.dt_after = r.integer("dt_after", 0, 0, 1'000'000'000'000);
+    if (p.relax.dt_after > 0 &&
+        !(p.relax.dt_fraction > 0 && p.relax.method == RelaxMethod::damped_md))
+      r.problem("dt_after",
+                std::to_string(p.relax.dt_after) +
+                    " delays the switch to relax.dt_fraction in damped MD; it needs "
+                    "relax.dt_fraction set and method \"damped_md\" (FIRE adapts its own step)");
     if (p.relax.certain_horizon > 0 &&
         !(p.relax.stop_when_certain && p.relax.method == RelaxMethod::damped_md))
       r.problem("certain_horizon",
@@ -297,6 +304,7 @@ nlohmann::json JobSpec::resolved() const {
                    {"certain_horizon", p.relax.certain_horizon}};
     // Only when set, so that the jobs of every study written before it keep their spec.
     if (p.relax.dt_fraction > 0) pr["relax"]["dt_fraction"] = p.relax.dt_fraction;
+    if (p.relax.dt_after > 0) pr["relax"]["dt_after"] = p.relax.dt_after;
   } else {
     pr["steps"] = p.steps;
   }

@@ -24,16 +24,18 @@ double RelaxationMonitor::spread() const {
 RelaxationMonitor::Verdict RelaxationMonitor::observe(double pressure, double kinetic_energy,
                                                       const std::function<bool()>& hypostatic) {
   ++steps_;
+  clock_ += step_weight_;
   if (pressure < spec_.pressure_floor && kinetic_energy < kinetic_floor_total_)
     return Verdict::kUnjammed;
-  if (steps_ % sample_every_ == 0) {
+  if (sample_due()) {
     samples_.push_back(pressure);
     if (samples_.size() > samples_per_window_) samples_.pop_front();
     if (pressure > spec_.pressure_floor && spread() <= spec_.tolerance) return Verdict::kJammed;
     // Not during the first window: a network still settling after the compression can fail
     // the count while it finds its contacts (docs/performance.md: a frictionless Hertz probe at
     // N = 512 that jams after 754,018 steps was stopped at 21,018 when this window counted).
-    if ((spec_.stop_on_creep || spec_.stop_when_certain) && hypostatic && steps_ > spec_.window) {
+    if ((spec_.stop_on_creep || spec_.stop_when_certain) && hypostatic &&
+        clock_ > static_cast<double>(spec_.window)) {
       const bool failed = hypostatic();
       hypostatic_samples_ = failed ? hypostatic_samples_ + 1 : 0;
       rigid_samples_ = failed ? 0 : rigid_samples_ + 1;
@@ -54,6 +56,15 @@ RelaxationMonitor::Verdict RelaxationMonitor::observe(double pressure, double ki
   }
   if (steps_ >= spec_.max_steps) return Verdict::kExhausted;
   return Verdict::kContinue;
+}
+
+bool RelaxationMonitor::sample_due() {
+  // With weight 1 the clock counts the steps exactly, so this is steps % sample_every == 0.
+  const auto due =
+      static_cast<long long>(std::floor(clock_ / static_cast<double>(sample_every_) + 1e-9));
+  if (due <= samples_taken_) return false;
+  samples_taken_ = due;
+  return true;
 }
 
 RelaxationMonitor::LogFit RelaxationMonitor::log_fit(std::size_t from, std::size_t to) const {
@@ -77,7 +88,8 @@ bool RelaxationMonitor::decays_to_floor() const {
   if (!fit.valid || !(slope < 0) || fit.r2 < kDecayFit) return false;
   const double samples_to_floor =
       (std::log(spec_.pressure_floor) - std::log(samples_.back())) / slope;
-  return static_cast<double>(steps_) + samples_to_floor * static_cast<double>(sample_every_) <=
+  return static_cast<double>(steps_) +
+             real_steps(samples_to_floor * static_cast<double>(sample_every_)) <=
          static_cast<double>(spec_.max_steps);
 }
 
@@ -111,7 +123,8 @@ bool RelaxationMonitor::falls_to_floor_soon() const {
       halves * static_cast<double>(half) * static_cast<double>(sample_every_);
   return steps_to_floor <=
              static_cast<double>(spec_.certain_horizon) * static_cast<double>(spec_.window) &&
-         static_cast<double>(steps_) + steps_to_floor <= static_cast<double>(spec_.max_steps);
+         static_cast<double>(steps_) + real_steps(steps_to_floor) <=
+             static_cast<double>(spec_.max_steps);
 }
 
 }  // namespace jamlab

@@ -28,6 +28,7 @@
 // 2,123 damped-MD relaxations (tools/bench/horizon-replay), it stopped none that converged
 // jammed up to h = 15, but from h = 3 on some that relax.max_steps had ended while their
 // pressure still fell, which the run without it calls jammed.
+#include <cmath>
 #include <deque>
 #include <functional>
 
@@ -51,6 +52,15 @@ class RelaxationMonitor {
 
   RelaxationMonitor(const RelaxSpec& spec, long long particles);
 
+  // From the next step on, each step spans `weight` steps of the step the relaxation started
+  // with (relax.dt_after): the window, the samples and the projections are spans of time.
+  // A ratio of two fractions of t_ref is an integer up to rounding; kept exact, the clock
+  // meets the sample times on the step.
+  void set_step_weight(double weight) {
+    const double whole = std::round(weight);
+    step_weight_ = std::abs(weight - whole) <= 1e-9 * whole ? whole : weight;
+  }
+
   // Feed every relaxation step: pressure [Pa], translational kinetic energy [J]. `hypostatic`
   // (whether the contact network now fails Maxwell's count) is called at sample steps only,
   // and only with relax.stop_on_creep.
@@ -71,6 +81,12 @@ class RelaxationMonitor {
   long long sample_every_;
   std::size_t samples_per_window_;
   long long steps_ = 0;
+  // Time since the start in steps of the first step size, and the weight of a step in it.
+  double clock_ = 0, step_weight_ = 1;
+  long long samples_taken_ = 0;
+  bool sample_due();
+  // Steps of the current size that span `clock` steps of the first.
+  double real_steps(double clock) const { return clock / step_weight_; }
   std::deque<double> samples_;
   std::size_t hypostatic_samples_ = 0;  // consecutive samples that failed Maxwell's count
   std::size_t rigid_samples_ = 0;       // consecutive samples that passed it

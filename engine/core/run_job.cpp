@@ -146,10 +146,13 @@ std::string certain_message(bool jammed, const measure::RigidityCount& count,
 // grains that spun up during compression keep spinning in an unjammed packing, and with
 // rotation counted such packings ran to relax.max_steps, most of a small study's steps. A
 // spinning grain whose centre is at rest cannot touch anything, so the answer is certain.
-// `rigidity` counts the current packing's contacts (relax.stop_on_creep only).
-template <class Advance, class Yielded, class Rigidity>
+// `rigidity` counts the current packing's contacts (relax.stop_on_creep only); `switch_dt`
+// changes to relax.dt_fraction's step after relax.dt_after steps and returns the new step
+// over the old.
+template <class Advance, class Yielded, class Rigidity, class SwitchDt>
 void relax_with_damped_md(System& sys, const Particles& p, const RelaxSpec& spec, StepReport& rep,
-                          Advance& advance, Yielded& yielded, Rigidity& rigidity, RunOutcome& out) {
+                          Advance& advance, Yielded& yielded, Rigidity& rigidity,
+                          SwitchDt& switch_dt, RunOutcome& out) {
   // The monitor counts observations, and the first is the compressed state before any
   // relaxation step: max_steps relaxation steps are max_steps + 1 observations.
   RelaxSpec counted = spec;
@@ -166,6 +169,8 @@ void relax_with_damped_md(System& sys, const Particles& p, const RelaxSpec& spec
   };
   if (!yielded()) verdict = observe();
   while (verdict == RelaxationMonitor::Verdict::kContinue && !yielded()) {
+    if (spec.dt_after > 0 && monitor.steps() - 1 == spec.dt_after)
+      monitor.set_step_weight(switch_dt());
     advance(0);
     verdict = observe();
   }
@@ -452,7 +457,7 @@ class RelaxationStage {
   explicit RelaxationStage(RunState<Law>& r) : r_(r) {}
   void run() {
     const RelaxSpec& spec = r_.job.protocol.relax;
-    r_.use_relax_dt();
+    if (spec.dt_after == 0) r_.use_relax_dt();
     auto rigidity = [&]() {
       return measure::count_rigidity(snapshot(r_.sys, r_.law, r_.friction));
     };
@@ -465,8 +470,13 @@ class RelaxationStage {
     }
     auto advance = [&](double e) { r_.advance(e); };
     auto yielded = [&]() { return r_.yielded(); };
+    auto switch_dt = [&]() {
+      const double before = r_.vv.dt();
+      r_.use_relax_dt();
+      return r_.vv.dt() / before;
+    };
     relax_with_damped_md(r_.sys, r_.sys.particles, spec, r_.rep, advance, yielded, rigidity,
-                         r_.out);
+                         switch_dt, r_.out);
   }
 
  private:

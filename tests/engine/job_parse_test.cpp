@@ -141,6 +141,22 @@ TEST(JobParse, TypeAndKeyErrorsNameTheField) {
           j["protocol"]["relax"] = {{"dt_fraction", bad}};
         },
         "protocol.relax.dt_fraction", std::to_string(bad));
+  expect_refused(
+      [](auto& j) {
+        j["protocol"]["relax"] = {{"dt_after", 5000}};
+      },
+      "protocol.relax.dt_after", "dt_fraction");
+  expect_refused(
+      [](auto& j) {
+        j["scene"]["friction"] = 0;
+        j["protocol"]["relax"] = {{"method", "fire"}, {"dt_fraction", 0.1}, {"dt_after", 5000}};
+      },
+      "protocol.relax.dt_after", "damped_md");
+  expect_refused(
+      [](auto& j) {
+        j["protocol"]["relax"] = {{"dt_fraction", 0.1}, {"dt_after", -1}};
+      },
+      "protocol.relax.dt_after", "-1");
   expect_refused([](auto& j) { j["scene"]["n"] = 100000000; }, "scene.n", "GB");
 }
 

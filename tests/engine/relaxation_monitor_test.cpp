@@ -37,6 +37,28 @@ using V = RelaxationMonitor::Verdict;
 const auto falling = [](long long step) { return 100 * std::exp(-0.01 * step); };
 const auto always = [](long long) { return true; };
 
+// relax.dt_after: once each step spans five of the first, the window and its samples stay
+// spans of time. A window of 100 steps samples every 5; a held pressure fills it with its 21st
+// sample, at step 105. After 50 steps of weight 1 (10 samples) every step of weight 5 is a
+// sample, so the 21st comes 11 steps later.
+TEST(RelaxationMonitor, AStepWeightKeepsTheWindowASpanOfTime) {
+  RelaxSpec s = spec(false);
+  s.window = 100;
+  const auto held_until = [&](long long switch_at, double weight) {
+    RelaxationMonitor m(s, 1);
+    for (long long step = 1;; ++step) {
+      if (step == switch_at + 1) m.set_step_weight(weight);
+      const auto v = m.observe(50.0, 1.0);
+      if (v != V::kContinue) return std::make_pair(v, step);
+    }
+  };
+  EXPECT_EQ(held_until(-1, 1), std::make_pair(V::kJammed, 105LL));
+  EXPECT_EQ(held_until(50, 5), std::make_pair(V::kJammed, 61LL));
+  EXPECT_EQ(held_until(0, 5), std::make_pair(V::kJammed, 21LL));
+  // A weight that is five up to rounding counts as five.
+  EXPECT_EQ(held_until(50, 0.1 / 0.02), std::make_pair(V::kJammed, 61LL));
+}
+
 TEST(RelaxationMonitor, CreepStopsAHypostaticPackingOnceAWholeWindowFailedTheCount) {
   // The first window is the settling after compression and is not counted: samples from step
   // 21 on, the 21st of them at step 41.

@@ -399,6 +399,45 @@ TEST(DampedMd, RelaxDtFractionChangesTheStepOnlyAfterTheCompression) {
   EXPECT_NEAR(large.pressure / small.pressure, 1.0, 0.01);
 }
 
+// relax.dt_after: the relaxation's first steps at the compression's step, then the larger
+// one. Up to the switch the run is the run without it (thermo rows bit for bit); after it the
+// window, a span of time, takes a fifth of the steps, and the packing is the same.
+TEST(DampedMd, RelaxDtAfterSwitchesTheStepAfterTheRelaxationsFirstSteps) {
+  test::TempDir dir;
+  constexpr long long kAfter = 500;
+  auto job = [&](bool switched) {
+    nlohmann::json j = grain_job(300, 0.59, 0.3);
+    j["protocol"]["dt_fraction"] = 0.02;
+    j["protocol"]["relax"] = {{"window", 500}, {"max_steps", 100000}};
+    if (switched) j["protocol"]["relax"].update({{"dt_fraction", 0.1}, {"dt_after", kAfter}});
+    return parse_job(j);
+  };
+  const RunOutcome plain = run_job(job(false), dir / "plain");
+  const RunOutcome switched = run_job(job(true), dir / "switched");
+  ASSERT_EQ(plain.status, contract::ResultStatus::converged) << plain.message;
+  ASSERT_EQ(switched.status, contract::ResultStatus::converged) << switched.message;
+  EXPECT_DOUBLE_EQ(switched.relax_dt, 5 * switched.dt);
+  ASSERT_EQ(switched.compression_steps, plain.compression_steps);
+  const auto rows_to = [](const std::string& path, long long last_step) {
+    std::ifstream in(path);
+    std::string line, kept;
+    std::getline(in, line);  // header
+    while (std::getline(in, line) && std::stoll(line.substr(0, line.find(','))) <= last_step)
+      kept += line + "\n";
+    return kept;
+  };
+  const long long switch_step = plain.compression_steps + kAfter;
+  const std::string before = rows_to(dir / "plain/thermo.csv", switch_step);
+  EXPECT_GT(std::count(before.begin(), before.end(), '\n'), 10);
+  EXPECT_EQ(rows_to(dir / "switched/thermo.csv", switch_step), before);
+  EXPECT_NE(rows_to(dir / "switched/thermo.csv", switch_step + 100),
+            rows_to(dir / "plain/thermo.csv", switch_step + 100));
+  EXPECT_GT(switched.relax_steps, kAfter);
+  EXPECT_LT(2 * (switched.relax_steps - kAfter), plain.relax_steps - kAfter);
+  EXPECT_EQ(switched.classification, plain.classification);
+  EXPECT_NEAR(switched.pressure / plain.pressure, 1.0, 0.01);
+}
+
 }  // namespace
 }  // namespace jamlab
 
