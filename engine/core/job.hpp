@@ -57,9 +57,9 @@ struct RelaxSpec {
   // Relaxation steps taken at the compression's step before dt_fraction applies (damped MD;
   // 0: from the first step). A fast compression leaves the packing in violent motion for
   // about a window, which needs the small step; what follows is a slow settling that the
-  // larger step follows to within 1e-4 in pressure (docs/performance.md). relax.window and
-  // the monitor's samples stay spans of time: window steps of the step the relaxation
-  // starts with.
+  // larger step follows to within 1e-4 in pressure (docs/job-reference.md, Time step and
+  // stability). relax.window and the monitor's samples stay spans of time: window steps of
+  // the step the relaxation starts with.
   long long dt_after = 0;
 };
 
