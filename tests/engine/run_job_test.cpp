@@ -361,6 +361,16 @@ TEST(DampedMd, CertainHorizonStopsAFallingPressureSoonerWithTheSameAnswer) {
   EXPECT_EQ(jammed.pressure, jammed_certain.pressure);
 }
 
+// The rows of a thermo.csv up to step last_step, header left out.
+std::string thermo_rows_to(const std::string& path, long long last_step) {
+  std::ifstream in(path);
+  std::string line, kept;
+  std::getline(in, line);  // header
+  while (std::getline(in, line) && std::stoll(line.substr(0, line.find(','))) <= last_step)
+    kept += line + "\n";
+  return kept;
+}
+
 // relax.dt_fraction: a compression at a small step, then the relaxation at a five times
 // larger one. The compression is the same trajectory as without it (the thermo rows agree bit
 // for bit up to its last step), the relaxation takes several times fewer steps, and the packing
@@ -383,17 +393,9 @@ TEST(DampedMd, RelaxDtFractionChangesTheStepOnlyAfterTheCompression) {
   EXPECT_DOUBLE_EQ(large.relax_dt, 0.1 * large.t_ref);
   EXPECT_DOUBLE_EQ(large.relax_dt, 5 * large.dt);
   ASSERT_EQ(large.compression_steps, small.compression_steps);
-  const auto rows_to = [](const std::string& path, long long last_step) {
-    std::ifstream in(path);
-    std::string line, kept;
-    std::getline(in, line);  // header
-    while (std::getline(in, line) && std::stoll(line.substr(0, line.find(','))) <= last_step)
-      kept += line + "\n";
-    return kept;
-  };
-  const std::string compressed = rows_to(dir / "small/thermo.csv", small.compression_steps);
+  const std::string compressed = thermo_rows_to(dir / "small/thermo.csv", small.compression_steps);
   EXPECT_GT(std::count(compressed.begin(), compressed.end(), '\n'), 10);
-  EXPECT_EQ(rows_to(dir / "large/thermo.csv", large.compression_steps), compressed);
+  EXPECT_EQ(thermo_rows_to(dir / "large/thermo.csv", large.compression_steps), compressed);
   EXPECT_LT(2 * large.relax_steps, small.relax_steps);
   EXPECT_EQ(large.classification, small.classification);
   EXPECT_NEAR(large.pressure / small.pressure, 1.0, 0.01);
@@ -418,20 +420,12 @@ TEST(DampedMd, RelaxDtAfterSwitchesTheStepAfterTheRelaxationsFirstSteps) {
   ASSERT_EQ(switched.status, contract::ResultStatus::converged) << switched.message;
   EXPECT_DOUBLE_EQ(switched.relax_dt, 5 * switched.dt);
   ASSERT_EQ(switched.compression_steps, plain.compression_steps);
-  const auto rows_to = [](const std::string& path, long long last_step) {
-    std::ifstream in(path);
-    std::string line, kept;
-    std::getline(in, line);  // header
-    while (std::getline(in, line) && std::stoll(line.substr(0, line.find(','))) <= last_step)
-      kept += line + "\n";
-    return kept;
-  };
   const long long switch_step = plain.compression_steps + kAfter;
-  const std::string before = rows_to(dir / "plain/thermo.csv", switch_step);
+  const std::string before = thermo_rows_to(dir / "plain/thermo.csv", switch_step);
   EXPECT_GT(std::count(before.begin(), before.end(), '\n'), 10);
-  EXPECT_EQ(rows_to(dir / "switched/thermo.csv", switch_step), before);
-  EXPECT_NE(rows_to(dir / "switched/thermo.csv", switch_step + 100),
-            rows_to(dir / "plain/thermo.csv", switch_step + 100));
+  EXPECT_EQ(thermo_rows_to(dir / "switched/thermo.csv", switch_step), before);
+  EXPECT_NE(thermo_rows_to(dir / "switched/thermo.csv", switch_step + 100),
+            thermo_rows_to(dir / "plain/thermo.csv", switch_step + 100));
   EXPECT_GT(switched.relax_steps, kAfter);
   EXPECT_LT(2 * (switched.relax_steps - kAfter), plain.relax_steps - kAfter);
   EXPECT_EQ(switched.classification, plain.classification);
