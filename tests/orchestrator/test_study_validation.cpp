@@ -108,6 +108,40 @@ json stage_body(const Stage& st) {
   return j;
 }
 
+// emulsion-md-dt-after.json measures what the larger relaxation step changes, so it must
+// relax table1-damped-md.json's packings: the same compressions and stages, and a cap that
+// spans the same simulated time, dt_after steps at dt_fraction 0.1 and the rest at the
+// larger step.
+TEST(StudyValidation, SwitchedEmulsionStudyRelaxesTheDampedMdPackings) {
+  const auto dir = test::source_dir() / "studies" / "zhang-makse-2005";
+  const Study md = load_study(dir / "table1-damped-md.json");
+  const Study switched = load_study(dir / "emulsion-md-dt-after.json");
+  auto compressions = [](const Study& s) {
+    std::multiset<std::string> out;
+    for (const json& combo : stage_named(s, "phi_c_emulsion").combinations) {
+      json spec = make_history(s, combo).spec;
+      spec["protocol"].erase("relax");
+      out.insert(spec.dump());
+    }
+    return out;
+  };
+  ASSERT_EQ(compressions(switched).size(), 2u);
+  EXPECT_EQ(compressions(switched), compressions(md));
+  for (const char* stage : {"phi_c_emulsion", "scaling_emulsion"}) {
+    json a = stage_body(stage_named(switched, stage)), b = stage_body(stage_named(md, stage));
+    a.erase("cases"), b.erase("cases");  // compared above
+    EXPECT_EQ(a, b) << stage;
+  }
+  for (const json& combo : stage_named(switched, "phi_c_emulsion").combinations) {
+    const json spec = make_history(switched, combo).spec;
+    const double fraction = spec["protocol"]["relax"]["dt_fraction"];
+    const double after = spec["protocol"]["relax"]["dt_after"];
+    const double cap = spec["protocol"]["relax"]["max_steps"];
+    const double md_cap = 300000, md_fraction = 0.1;  // table1-damped-md.json's emulsion
+    EXPECT_DOUBLE_EQ(after * md_fraction + (cap - after) * fraction, md_cap * md_fraction);
+  }
+}
+
 // The paper's granular studies at N = 10000 say they share every job with table1.json: the
 // same history specs, and bisection and scaling stages that ask for the same probes and points.
 TEST(StudyValidation, GranularStudiesAreTable1sRows) {
