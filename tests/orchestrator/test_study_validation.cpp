@@ -132,13 +132,22 @@ TEST(StudyValidation, SwitchedEmulsionStudyRelaxesTheDampedMdPackings) {
     a.erase("cases"), b.erase("cases");  // compared above
     EXPECT_EQ(a, b) << stage;
   }
-  for (const json& combo : stage_named(switched, "phi_c_emulsion").combinations) {
-    const json spec = make_history(switched, combo).spec;
-    const double fraction = spec["protocol"]["relax"]["dt_fraction"];
-    const double after = spec["protocol"]["relax"]["dt_after"];
-    const double cap = spec["protocol"]["relax"]["max_steps"];
-    const double md_cap = 300000, md_fraction = 0.1;  // table1-damped-md.json's emulsion
-    EXPECT_DOUBLE_EQ(after * md_fraction + (cap - after) * fraction, md_cap * md_fraction);
+  // The cap in units of t_ref: the compression's step (the job default 0.1 where a case
+  // does not set it) for dt_after steps, then relax.dt_fraction's.
+  auto cap_time = [](const json& spec) {
+    const json& relax = spec["protocol"]["relax"];
+    const double step = spec["protocol"].value("dt_fraction", 0.1);
+    const double cap = relax["max_steps"], after = relax.value("dt_after", 0.0);
+    return after * step + (cap - after) * relax.value("dt_fraction", step);
+  };
+  const auto md_histories = stage_named(md, "phi_c_emulsion").combinations;
+  const auto switched_histories = stage_named(switched, "phi_c_emulsion").combinations;
+  ASSERT_EQ(switched_histories.size(), md_histories.size());
+  for (std::size_t h = 0; h < md_histories.size(); ++h) {
+    const json a = make_history(switched, switched_histories[h]).spec;
+    const json b = make_history(md, md_histories[h]).spec;
+    EXPECT_GT(a["protocol"]["relax"]["dt_after"].get<double>(), 0) << h;
+    EXPECT_DOUBLE_EQ(cap_time(a), cap_time(b)) << h;
   }
 }
 
