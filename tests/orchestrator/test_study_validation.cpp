@@ -181,6 +181,29 @@ TEST(StudyValidation, GranularStudiesAreTable1sRows) {
             stage_body(stage_named(table, "scaling_mu0.3")));
 }
 
+// The N = 1500 granular studies are twins of the paper's: each history compresses and relaxes
+// as its N = 10000 one does (rate, time steps, overlap limit, the relaxation's step switch),
+// so that what the small study shows in minutes holds for the paper's size. Only the size,
+// the seeds and the small studies' relaxation cap differ.
+TEST(StudyValidation, SmallGranularStudiesAreTwinsOfThePapers) {
+  const auto dir = test::source_dir() / "studies" / "zhang-makse-2005";
+  for (const auto& [small_file, big_file] :
+       {std::pair{"granular-mu0.3-small.json", "granular-mu0.3.json"},
+        std::pair{"granular-mu-inf-small.json", "granular-mu-inf.json"}}) {
+    std::multiset<std::string> specs[2];
+    const Study studies[2] = {load_study(dir / small_file), load_study(dir / big_file)};
+    for (int k = 0; k < 2; ++k)
+      for (const json& combo : stage_named(studies[k], "phi_c").combinations) {
+        json spec = make_history(studies[k], combo).spec;
+        for (const char* field : {"scene.n", "scene.seed", "protocol.relax.max_steps"})
+          erase_dotted(spec, field);
+        specs[k].insert(spec.dump());
+      }
+    EXPECT_FALSE(specs[0].empty()) << small_file;
+    EXPECT_EQ(specs[0], specs[1]) << small_file << " against " << big_file;
+  }
+}
+
 // table1-seeds.json is table1.json with two more seeds per row: every history table1.json runs,
 // each once more at seeds 1 and 2, under the same stages, so that run into table1.json's
 // database (or granular-mu0.3-seeds.json's) it computes only the new seeds.
