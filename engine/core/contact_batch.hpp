@@ -42,12 +42,21 @@ class ContactBatch {
   // Forces (and, with tangential forces, updated springs and torques) of contacts [0, n),
   // 0 < n <= kCapacity; `spring` is the history aligned with the list, read here, written by
   // scatter(). The arithmetic is reference_contact_forces()'s, contact for contact.
+  // kGhosts: partners marked kGhost are the sink's ghost slots (thread_buffers.hpp).
+  template <bool kGhosts = false>
   [[gnu::noinline]] void evaluate(int n, const Law& law, const Particles& p, const Vec3* spring,
-                                  double dt, ForceTally& tally) {
+                                  double dt, ForceTally& tally,
+                                  const SpillSink& sink = SpillSink{}) {
     const int padded = pad(n);
     double trace = 0, max_xi = 0, max_ratio = 0;
     const Vec3* vel = p.vel.data();
     const Vec3* omega = p.omega.data();
+    // A partner's velocity and spin are read from one of two arrays. Chosen as pointers, per
+    // lane, the select kept gcc from vectorising the loop; chosen as addresses, it does not.
+    const std::uintptr_t vel_at = reinterpret_cast<std::uintptr_t>(vel);
+    const std::uintptr_t omega_at = reinterpret_cast<std::uintptr_t>(omega);
+    const std::uintptr_t ghost_vel_at = reinterpret_cast<std::uintptr_t>(sink.ghost_vel);
+    const std::uintptr_t ghost_omega_at = reinterpret_cast<std::uintptr_t>(sink.ghost_omega);
 #pragma omp simd reduction(+ : trace) reduction(max : max_xi, max_ratio)
     for (int m = 0; m < padded; ++m) {
       const double ri = ri_[m], rj = rj_[m];
@@ -62,14 +71,22 @@ class ContactBatch {
       double fx = nx * fn, fy = ny * fn, fz = nz * fn;
       if constexpr (Law::kTangential) {
         const std::uint32_t i = pi_[m], j = pj_[m];
+        const Vec3* vj = &vel[j];
+        const Vec3* wj = &omega[j];
+        if constexpr (kGhosts) {
+          const bool ghost = j & kGhost;
+          const std::uintptr_t offset = (j & ~kGhost) * sizeof(Vec3);
+          vj = reinterpret_cast<const Vec3*>((ghost ? ghost_vel_at : vel_at) + offset);
+          wj = reinterpret_cast<const Vec3*>((ghost ? ghost_omega_at : omega_at) + offset);
+        }
         const double ai = ri - xi, aj = rj - xi;  // centre-to-contact-plane distances [m]
-        const double wx = omega[i].x * ai + omega[j].x * aj;
-        const double wy = omega[i].y * ai + omega[j].y * aj;
-        const double wz = omega[i].z * ai + omega[j].z * aj;
+        const double wx = omega[i].x * ai + wj->x * aj;
+        const double wy = omega[i].y * ai + wj->y * aj;
+        const double wz = omega[i].z * ai + wj->z * aj;
         // v_rel = v_i - v_j - (w x n), then its tangential part.
-        const double vx = vel[i].x - vel[j].x - (wy * nz - wz * ny);
-        const double vy = vel[i].y - vel[j].y - (wz * nx - wx * nz);
-        const double vz = vel[i].z - vel[j].z - (wx * ny - wy * nx);
+        const double vx = vel[i].x - vj->x - (wy * nz - wz * ny);
+        const double vy = vel[i].y - vj->y - (wz * nx - wx * nz);
+        const double vz = vel[i].z - vj->z - (wx * ny - wy * nx);
         const double vn = nx * vx + ny * vy + nz * vz;
         const double tx = vx - nx * vn, ty = vy - ny * vn, tz = vz - nz * vn;
         const Vec3 s0 = spring[pk_[m]];
@@ -99,20 +116,23 @@ class ContactBatch {
   // Adds the reactions of contacts [0, n) to both grains, in list order, and stores springs.
   // Particles from sink->own_end on belong to a later thread: their reactions are summed into
   // their spill slots (thread_buffers.hpp).
+  // With ghosts a partner's mark gives its spill slot directly.
+  template <bool kGhosts = false>
   [[gnu::noinline]] void scatter(int n, Vec3* force, Vec3* torque, Vec3* spring,
                                  const SpillSink& sink) const {
     for (int m = 0; m < n; ++m) {
       const Vec3 f{fx_[m], fy_[m], fz_[m]};
       const std::uint32_t j = pj_[m];
       force[pi_[m]] += f;
-      const bool own = j < sink.own_end;
-      Vec3* fj = own ? &force[j] : &sink.force[sink.slot[j - sink.own_end]];
+      const bool own = kGhosts ? !(j & kGhost) : j < sink.own_end;
+      const std::uint32_t at = kGhosts ? j & ~kGhost : j;
+      Vec3* fj = own ? &force[at] : &sink.force[kGhosts ? at : sink.slot[j - sink.own_end]];
       *fj -= f;
       if constexpr (Law::kTangential) {
         const Vec3 q{qx_[m], qy_[m], qz_[m]};
         torque[pi_[m]] -= q * ai_[m];
         spring[pk_[m]] = Vec3{sx_[m], sy_[m], sz_[m]};
-        Vec3* tj = own ? &torque[j] : &sink.torque[sink.slot[j - sink.own_end]];
+        Vec3* tj = own ? &torque[at] : &sink.torque[kGhosts ? at : sink.slot[j - sink.own_end]];
         *tj -= q * aj_[m];
       }
     }

@@ -104,10 +104,14 @@ class VelocityVerlet {
       }
       mine.tally = thread_contact_forces(p, box, sys.list, history, law_, dt_, buffers_, t);
       KickSums k;
-      for (std::size_t i = buffers_.begin(t); i < buffers_.end(t); ++i) {
-        claim_ahead(p.vel, i, buffers_.end(t));
-        if constexpr (Law::kTangential) claim_ahead(p.omega, i, buffers_.end(t));
-        kick_second(p, i, h, k);
+      if (buffers_.keeps_ghosts()) {  // no other thread read these lines
+        for (std::size_t i = buffers_.begin(t); i < buffers_.end(t); ++i) kick_second(p, i, h, k);
+      } else {
+        for (std::size_t i = buffers_.begin(t); i < buffers_.end(t); ++i) {
+          claim_ahead(p.vel, i, buffers_.end(t));
+          if constexpr (Law::kTangential) claim_ahead(p.omega, i, buffers_.end(t));
+          kick_second(p, i, h, k);
+        }
       }
       mine.kinetic = k.kinetic2, mine.rotational = k.rotational2, mine.max_speed2 = k.max_speed2;
     }
@@ -122,9 +126,10 @@ class VelocityVerlet {
     return r;
   }
 
-  // Asks for write ownership of a[i + 16] ahead of the store: the other thread read the lines
-  // of the particles next to the split in its pair loop, and each store to such a line waits
-  // a round trip between the cores unless the claim is already under way.
+  // Asks for write ownership of a[i + 16] ahead of the store: where the split keeps no ghosts
+  // the other thread read the lines of the particles next to the split in its pair loop, and
+  // each store to such a line waits a round trip between the cores unless the claim is already
+  // under way.
   static void claim_ahead(std::vector<Vec3>& a, std::size_t i, std::size_t end) {
     constexpr std::size_t kAhead = 16;
     if (i + kAhead < end) __builtin_prefetch(&a[i + kAhead], 1);
@@ -157,7 +162,9 @@ class VelocityVerlet {
   // displacement since the list's build (0 when budget2 < 0: a rebuild is due anyway). The
   // rebuild test is taken here, while each position is in registers, rather than in a pass of
   // its own; the arithmetic is NeighbourList::needs_rebuild's, so the verdicts are the same.
-  // kClaim: ask for the lines ahead (claim_ahead), for a thread whose neighbour read them.
+  // kClaim: ask for the lines ahead (claim_ahead), in the threaded step. Without ghosts another
+  // thread read them in place; with ghosts no thread does, but the frictionless step with two
+  // threads still ran 2 to 4 % faster with the claim (docs/performance.md, Two threads).
   template <bool kClaim>
   double drift_range(System& sys, std::size_t lo, std::size_t hi, double h, bool shrink, double s,
                      const PeriodicBox& box, double budget2) const {

@@ -34,14 +34,16 @@ namespace jamlab {
 // relative motion over dt [s] (velocities are those at the half step, as in velocity Verlet).
 // Force sums run in list order, which is canonical (neighbour_list.hpp), so the result does
 // not depend on when the list was built.
-template <class Law, bool kPrefetch>
+// kGhosts: the sink's remapped neighbours and ghost copies stand for later threads' particles
+// (thread_buffers.hpp); the arithmetic, and so the bits, are the same. Not with kPrefetch.
+template <class Law, bool kPrefetch, bool kGhosts = false>
 ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const NeighbourList& nl,
                            TangentialHistory* history, const Law& law, double dt, std::size_t begin,
                            std::size_t end, Vec3* force, Vec3* torque, const SpillSink& sink) {
   ContactBatch<Law> batch;
   ForceTally tally;
   const std::uint32_t* row = nl.row_start.data();
-  const std::uint32_t* nb = nl.neighbour.data();
+  const std::uint32_t* nb = kGhosts ? sink.remap : nl.neighbour.data();
   Vec3* spring = Law::kTangential ? history->spring.data() : nullptr;
   const Vec3* pos = p.pos.data();
   const double* radius = p.radius.data();
@@ -70,16 +72,25 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
         }
       }
       const std::uint32_t j = nb[k];
-      const Vec3 d = cell.minimum_image(xi_pos - pos[j]);
-      const double rj = radius[j];
+      Vec3 xj;
+      double rj;
+      if constexpr (kGhosts) {
+        const bool ghost = j & kGhost;
+        const std::uint32_t at = j & ~kGhost;
+        xj = (ghost ? sink.ghost_pos : pos)[at];
+        rj = (ghost ? sink.ghost_radius : radius)[at];
+      } else {
+        xj = pos[j], rj = radius[j];
+      }
+      const Vec3 d = cell.minimum_image(xi_pos - xj);
       const double touch = ri + rj;
       const double r2 = dot(d, d);
       const bool touching = r2 < touch * touch;
       batch.put(n, static_cast<std::uint32_t>(i), j, k, d, r2, ri, rj);
       n += touching;
       if (n == batch.kCapacity) {
-        batch.evaluate(n, law, p, spring, dt, tally);
-        batch.scatter(n, force, torque, spring, sink);
+        batch.template evaluate<kGhosts>(n, law, p, spring, dt, tally, sink);
+        batch.template scatter<kGhosts>(n, force, torque, spring, sink);
         n = 0;
       }
       if constexpr (Law::kTangential) {  // a lost contact forgets its spring
@@ -90,8 +101,8 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
     }
   }
   if (n > 0) {
-    batch.evaluate(n, law, p, spring, dt, tally);
-    batch.scatter(n, force, torque, spring, sink);
+    batch.template evaluate<kGhosts>(n, law, p, spring, dt, tally, sink);
+    batch.template scatter<kGhosts>(n, force, torque, spring, sink);
   }
   if constexpr (Law::kTangential) batch.forget_apart(apart, spring);
   return tally;
@@ -104,32 +115,39 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
 // cache the extra loads cost up to a quarter (1e3: 15.7 M to 11.9 M). docs/performance.md.
 constexpr std::size_t kPrefetchFrom = 50000;
 
-// accumulate_rows, with the prefetch from kPrefetchFrom particles on, and at any size in a
-// thread whose rows reach a later thread's particles: those lines sit in the other core's
-// cache, written there in its drift and kicks, and each read of one waits a round trip
-// between the cores unless it was asked for ahead (docs/performance.md).
+// accumulate_rows, with the prefetch from kPrefetchFrom particles on, and reading ghosts where
+// the sink has them (thread_buffers.hpp).
 template <class Law>
 ForceTally accumulate_contact_forces(const Particles& p, const PeriodicBox& box,
                                      const NeighbourList& nl, TangentialHistory* history,
                                      const Law& law, double dt, std::size_t begin, std::size_t end,
                                      Vec3* force, Vec3* torque,
                                      const SpillSink& sink = SpillSink{}) {
-  const bool reads_later_thread = sink.own_end < p.size();
-  return p.size() >= kPrefetchFrom || reads_later_thread
-             ? accumulate_rows<Law, true>(p, box, nl, history, law, dt, begin, end, force, torque,
-                                          sink)
-             : accumulate_rows<Law, false>(p, box, nl, history, law, dt, begin, end, force, torque,
-                                           sink);
+  // Ghosts are kept only where the gather does not prefetch.
+  static_assert(kGhostsBelow <= kPrefetchFrom);
+  if (sink.remap)
+    return accumulate_rows<Law, false, true>(p, box, nl, history, law, dt, begin, end, force,
+                                             torque, sink);
+  return p.size() >= kPrefetchFrom
+             ? accumulate_rows<Law, true, false>(p, box, nl, history, law, dt, begin, end, force,
+                                                 torque, sink)
+             : accumulate_rows<Law, false, false>(p, box, nl, history, law, dt, begin, end, force,
+                                                  torque, sink);
 }
 
-// Thread t's share, called by every thread of a parallel region: the contact forces of its
-// rows, written in place on its particles, then, after a barrier, the other threads' spills
-// that land on them (thread_buffers.hpp). The split must be ready for this list.
+// Thread t's share, called by every thread of a parallel region: the ghosts of its particles
+// for the threads before it, then, after a barrier, the contact forces of its rows, written in
+// place on its particles, then, after another, the other threads' spills that land on them
+// (thread_buffers.hpp). The split must be ready for this list.
 template <class Law>
 ForceTally thread_contact_forces(Particles& p, const PeriodicBox& box, const NeighbourList& nl,
                                  TangentialHistory* history, const Law& law, double dt,
                                  ThreadBuffers& buffers, int t) {
   buffers.zero(p, t, Law::kTangential);
+  if (buffers.keeps_ghosts()) {
+    buffers.write_ghosts(p, t, Law::kTangential);
+#pragma omp barrier
+  }
   const ForceTally tally = accumulate_contact_forces(
       p, box, nl, history, law, dt, buffers.begin(t), buffers.end(t), p.force.data(),
       Law::kTangential ? p.torque.data() : nullptr, buffers.sink(t));
