@@ -30,15 +30,6 @@ class ContactBatch {
     dx_[n] = d.x, dy_[n] = d.y, dz_[n] = d.z, r2_[n] = r2, ri_[n] = ri, rj_[n] = rj;
   }
 
-  // Lists pair k as possibly apart (slot `a`; the caller advances a only if it is), and
-  // clears the springs of the first `a` listed: a lost contact forgets its spring. A store
-  // per pair that touches and three per pair that does not, against a read-modify-write
-  // of every spring.
-  void put_apart(int a, std::uint32_t k) { apart_[a] = k; }
-  void forget_apart(int a, Vec3* spring) const {
-    for (int m = 0; m < a; ++m) spring[apart_[m]] = Vec3{};
-  }
-
   // Forces (and, with tangential forces, updated springs and torques) of contacts [0, n),
   // 0 < n <= kCapacity; `spring` is the history aligned with the list, read here, written by
   // scatter(). The arithmetic is reference_contact_forces()'s, contact for contact.
@@ -158,7 +149,7 @@ class ContactBatch {
   alignas(64) double sx_[kCapacity], sy_[kCapacity], sz_[kCapacity];
   alignas(64) double qx_[kCapacity], qy_[kCapacity], qz_[kCapacity];
   alignas(64) double ai_[kCapacity], aj_[kCapacity];
-  std::uint32_t pi_[kCapacity], pj_[kCapacity], pk_[kCapacity], apart_[kCapacity];
+  std::uint32_t pi_[kCapacity], pj_[kCapacity], pk_[kCapacity];
 };
 
 }  // namespace jamlab

@@ -7,7 +7,8 @@
 // the touching-or-not branch cannot be predicted (in a dense packing a quarter of the list's
 // pairs do not touch, in no pattern), and that loop is where a step spends its time.
 //   1. gather: every list pair's separation; the touching ones are appended to the batch
-//      without a branch, and the others are listed so that their springs are cleared;
+//      without a branch (the others' springs are cleared once the batch's arithmetic has read
+//      its own);
 //   2. arithmetic: the batch's contacts across SIMD lanes, padded to whole vectors, and no
 //      contact's bits depend on where in a batch it fell (contact_batch_test.cpp checks every
 //      slot: the main vector loop and its remainder must round alike);
@@ -29,6 +30,11 @@
 
 namespace jamlab {
 
+// Clears the springs of list pairs [from, to).
+inline void forget_springs(Vec3* spring, std::uint32_t from, std::uint32_t to) {
+  std::fill(spring + from, spring + to, Vec3{});
+}
+
 // Contact forces of the pairs in rows [begin, end), added into `force` and `torque` (arrays
 // of N, torque unused without tangential forces); updates those rows' springs with the
 // relative motion over dt [s] (velocities are those at the half step, as in velocity Verlet).
@@ -49,7 +55,12 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
   const double* radius = p.radius.data();
   // A copy the stores below cannot alias: its edge and 1/edge stay in registers.
   const PeriodicBox cell = box;
-  int n = 0, apart = 0;
+  int n = 0;
+  // A lost contact forgets its spring. Once a batch's arithmetic has read its springs, every
+  // list pair gathered into it, from `settled` on, is cleared in one sweep and the scatter
+  // stores the touching ones' new springs: cheaper than listing the pairs apart one by one in
+  // the gather (docs/performance.md).
+  std::uint32_t settled = row[begin];
   const std::uint32_t own_end = sink.own_end;
   constexpr std::uint32_t kAhead = 24;
   const std::uint32_t last_pair = row[end] > 0 ? row[end] - 1 : 0;
@@ -90,21 +101,15 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
       n += touching;
       if (n == batch.kCapacity) {
         batch.template evaluate<kGhosts>(n, law, p, spring, dt, tally, sink);
+        if constexpr (Law::kTangential) forget_springs(spring, settled, k + 1), settled = k + 1;
         batch.template scatter<kGhosts>(n, force, torque, spring, sink);
         n = 0;
       }
-      if constexpr (Law::kTangential) {  // a lost contact forgets its spring
-        batch.put_apart(apart, k);
-        apart += !touching;
-        if (apart == batch.kCapacity) batch.forget_apart(apart, spring), apart = 0;
-      }
     }
   }
-  if (n > 0) {
-    batch.template evaluate<kGhosts>(n, law, p, spring, dt, tally, sink);
-    batch.template scatter<kGhosts>(n, force, torque, spring, sink);
-  }
-  if constexpr (Law::kTangential) batch.forget_apart(apart, spring);
+  if (n > 0) batch.template evaluate<kGhosts>(n, law, p, spring, dt, tally, sink);
+  if constexpr (Law::kTangential) forget_springs(spring, settled, row[end]);
+  if (n > 0) batch.template scatter<kGhosts>(n, force, torque, spring, sink);
   return tally;
 }
 
