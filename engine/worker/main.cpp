@@ -92,6 +92,9 @@ int run_command(const std::string& job_path, const std::string& out_dir, int thr
   nlohmann::json result = result_json(job, out, measurements);
   result["process_wall_time"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - process_start).count();
+  // The thread count sets the order of the force sums, so it belongs to the result's provenance:
+  // bit-identical for a given count, not across counts (docs/orchestrator.md).
+  result["threads"] = threads;
   contract::write_worker_result(out_dir, result);
   if (out.status == ResultStatus::unstable) {
     spdlog::error("unstable: {}", out.message);

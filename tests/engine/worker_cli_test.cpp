@@ -57,6 +57,12 @@ TEST(WorkerCli, SuccessfulRunWritesEveryFileAndAnalyzeReproducesIt) {
   std::ifstream in(dir / "analysis.json");
   const nlohmann::json again = nlohmann::json::parse(in);
   EXPECT_EQ(again, r["measurements"]);
+  // The thread count is recorded: the force sums, and so the bits, depend on it.
+  EXPECT_EQ(r["threads"], 1);
+  ASSERT_EQ(run("run " + dir / "job.json" + " --out " + dir / "two" + " --threads 2", dir / "log"),
+            0)
+      << test::slurp(dir / "log");
+  EXPECT_EQ(read_json(dir / "two/result.json")["threads"], 2);
 }
 
 TEST(WorkerCli, BadInputExitsTwoAndNamesTheField) {
