@@ -55,7 +55,8 @@ class ThreadBuffers {
       : threads_(threads < 1 ? 1 : threads), spill_(threads_), ghost_sources_(threads_) {}
 
   int threads() const { return threads_; }
-  // Splits the rows by pair count and assigns the spill slots; once per neighbour-list build
+  // Splits the rows by pair count (with ghosts, a thread that reads them takes a little less
+  // than the last) and assigns the spill slots and ghosts; once per neighbour-list build
   // (serially).
   void split(const NeighbourList& nl, std::size_t n);
   // Whether split() has run for this list build and particle count.
