@@ -13,6 +13,13 @@
 
 namespace jamlab {
 
+// |d|^2 [m^2] with its fmas written out: the gather tests touching with it and the arithmetic
+// takes it again from the stored separation, and left to contraction the scalar gather and the
+// vector loop need not round it alike. Taking it again costs less than storing it.
+inline double squared_norm(double x, double y, double z) {
+  return std::fma(z, z, std::fma(x, x, y * y));
+}
+
 template <class Law>
 class ContactBatch {
  public:
@@ -22,12 +29,12 @@ class ContactBatch {
   static constexpr int kLanes = 8;
   static constexpr int kCapacity = 256;  // contacts; 256 x ~17 arrays stay in L1/L2
 
-  // Stores pair (i, j), list entry k, separation d = x_i - x_j [m] with r2 = |d|^2 [m^2] in
-  // slot n, whether or not the pair touches: the caller advances n only if it does.
-  void put(int n, std::uint32_t i, std::uint32_t j, std::uint32_t k, const Vec3& d, double r2,
-           double ri, double rj) {
+  // Stores pair (i, j), list entry k and separation d = x_i - x_j [m] in slot n, whether or
+  // not the pair touches: the caller advances n only if it does.
+  void put(int n, std::uint32_t i, std::uint32_t j, std::uint32_t k, const Vec3& d, double ri,
+           double rj) {
     pi_[n] = i, pj_[n] = j, pk_[n] = k;
-    dx_[n] = d.x, dy_[n] = d.y, dz_[n] = d.z, r2_[n] = r2, ri_[n] = ri, rj_[n] = rj;
+    dx_[n] = d.x, dy_[n] = d.y, dz_[n] = d.z, ri_[n] = ri, rj_[n] = rj;
   }
 
   // Forces (and, with tangential forces, updated springs and torques) of contacts [0, n),
@@ -52,7 +59,7 @@ class ContactBatch {
     for (int m = 0; m < padded; ++m) {
       const double ri = ri_[m], rj = rj_[m];
       const double touch = ri + rj;
-      const double r = std::sqrt(r2_[m]);
+      const double r = std::sqrt(squared_norm(dx_[m], dy_[m], dz_[m]));
       const double xi = 0.5 * (touch - r);   // half the overlap, paper Sec. II [m]
       const double inv = 1.0 / (r * touch);  // one division serves 1/r and 1/(R_i + R_j)
       const double scale = touch * inv;      // 1 / r
@@ -137,12 +144,12 @@ class ContactBatch {
     for (int m = n; m < padded; ++m) {
       pi_[m] = pi_[n - 1], pj_[m] = pj_[n - 1], pk_[m] = pk_[n - 1];
       dx_[m] = dx_[n - 1], dy_[m] = dy_[n - 1], dz_[m] = dz_[n - 1];
-      r2_[m] = r2_[n - 1], ri_[m] = ri_[n - 1], rj_[m] = rj_[n - 1];
+      ri_[m] = ri_[n - 1], rj_[m] = rj_[n - 1];
     }
     return padded;
   }
 
-  alignas(64) double dx_[kCapacity], dy_[kCapacity], dz_[kCapacity], r2_[kCapacity];
+  alignas(64) double dx_[kCapacity], dy_[kCapacity], dz_[kCapacity];
   alignas(64) double ri_[kCapacity], rj_[kCapacity];
   alignas(64) double fx_[kCapacity], fy_[kCapacity], fz_[kCapacity];
   // Tangential forces only.

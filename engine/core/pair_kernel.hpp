@@ -95,9 +95,8 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
       }
       const Vec3 d = cell.minimum_image(xi_pos - xj);
       const double touch = ri + rj;
-      const double r2 = dot(d, d);
-      const bool touching = r2 < touch * touch;
-      batch.put(n, static_cast<std::uint32_t>(i), j, k, d, r2, ri, rj);
+      const bool touching = squared_norm(d.x, d.y, d.z) < touch * touch;
+      batch.put(n, static_cast<std::uint32_t>(i), j, k, d, ri, rj);
       n += touching;
       if (n == batch.kCapacity) {
         batch.template evaluate<kGhosts>(n, law, p, spring, dt, tally, sink);

@@ -63,7 +63,7 @@ Outcome contact_zero_at(const Contacts& c, const Law& law, double dt, int n, int
   for (int m = 0, other = 1; m < n; ++m) {
     const int k = m == at ? 0 : other++;
     const Vec3 d = c.d[k];
-    batch->put(m, 2 * k, 2 * k + 1, k, d, dot(d, d), c.radius, c.radius);
+    batch->put(m, 2 * k, 2 * k + 1, k, d, c.radius, c.radius);
   }
   std::vector<Vec3> spring = c.spring;
   std::vector<Vec3> force(c.p.size()), torque(c.p.size());
