@@ -99,7 +99,7 @@ class VelocityVerlet {
 #pragma omp single
         {
           if (due) r.rebuilt = refresh_list(sys, true);
-          if (!buffers_.split_for(sys.list, n)) buffers_.split(sys.list, n);
+          if (!buffers_.split_for(sys.list, n)) buffers_.split(sys.list, p);
         }  // implicit barrier: the list and the split are ready
       }
       mine.tally = thread_contact_forces(p, box, sys.list, history, law_, dt_, buffers_, t);

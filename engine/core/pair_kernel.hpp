@@ -174,7 +174,7 @@ ForceTally compute_contact_forces(Particles& p, const PeriodicBox& box, const Ne
     return accumulate_contact_forces(p, box, nl, history, law, dt, 0, n, p.force.data(),
                                      Law::kTangential ? p.torque.data() : nullptr);
   }
-  if (!buffers->split_for(nl, n)) buffers->split(nl, n);
+  if (!buffers->split_for(nl, n)) buffers->split(nl, p);
   std::vector<ForceTally> partial(threads);
 #pragma omp parallel num_threads(threads)
   {

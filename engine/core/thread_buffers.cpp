@@ -12,7 +12,8 @@ constexpr std::uint32_t kNoSlot = 0xffffffffu;
 constexpr double kReaderShare = 0.92;
 }  // namespace
 
-void ThreadBuffers::split(const NeighbourList& nl, std::size_t n) {
+void ThreadBuffers::split(const NeighbourList& nl, const Particles& p) {
+  const std::size_t n = p.size();
   bounds_.assign(threads_ + 1, n);
   bounds_[0] = 0;
   ghosts_ = n < kGhostsBelow;
@@ -49,6 +50,7 @@ void ThreadBuffers::split(const NeighbourList& nl, std::size_t n) {
       s.remap[k] = j < own_end ? j : kGhost | s.slot_of[j - own_end];
     }
     for (std::uint32_t m = 0; m < slots; ++m) {
+      s.ghost_radius[m] = p.radius[s.target[m]];
       int owner = t + 1;
       while (s.target[m] >= end(owner)) ++owner;
       ghost_sources_[owner].push_back({static_cast<std::uint32_t>(t), m, s.target[m]});
@@ -74,7 +76,6 @@ void ThreadBuffers::write_ghosts(const Particles& p, int u, bool tangential) {
   for (const GhostSource& g : ghost_sources_[u]) {
     Spills& s = spill_[g.reader];
     s.ghost_pos[g.slot] = p.pos[g.j];
-    s.ghost_radius[g.slot] = p.radius[g.j];
     if (tangential) s.ghost_vel[g.slot] = p.vel[g.j], s.ghost_omega[g.slot] = p.omega[g.j];
   }
 }

@@ -55,10 +55,10 @@ class ThreadBuffers {
       : threads_(threads < 1 ? 1 : threads), spill_(threads_), ghost_sources_(threads_) {}
 
   int threads() const { return threads_; }
-  // Splits the rows by pair count (with ghosts, a thread that reads them takes a little less
-  // than the last) and assigns the spill slots and ghosts; once per neighbour-list build
-  // (serially).
-  void split(const NeighbourList& nl, std::size_t n);
+  // Splits the rows of p's list by pair count (with ghosts, a thread that reads them takes a
+  // little less than the last) and assigns the spill slots and ghosts, whose radii it copies:
+  // they do not change within a list build. Once per neighbour-list build (serially).
+  void split(const NeighbourList& nl, const Particles& p);
   // Whether split() has run for this list build and particle count.
   bool split_for(const NeighbourList& nl, std::size_t n) const {
     return split_builds_ == nl.builds() && split_n_ == n && !bounds_.empty();
@@ -76,8 +76,8 @@ class ThreadBuffers {
   // land on its particles, in thread order.
   void add_spills(Particles& p, int t, bool with_torque) const;
   // By thread u, inside the parallel region, before the pair loop and a barrier: the ghost
-  // copies of its particles for the threads before it, from the current state (velocities and
-  // spins only for tangential forces, the only ones that read them).
+  // copies of its particles' positions for the threads before it, from the current state, and
+  // with tangential forces, the only ones that read them, their velocities and spins.
   void write_ghosts(const Particles& p, int u, bool tangential);
 
  private:

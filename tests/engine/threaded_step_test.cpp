@@ -83,7 +83,7 @@ void expect_threads_match_one(const SceneSpec& s, const Law& law, int threads,
   threaded.evaluate(two);
   // Pairs whose reaction crosses a split, as the threaded step will make it.
   ThreadBuffers split(threads);
-  split.split(two.list, two.particles.size());
+  split.split(two.list, two.particles);
   int straddling = 0;
   for (int t = 0; t < threads; ++t)
     for (std::size_t i = split.begin(t); i < split.end(t); ++i)
