@@ -59,17 +59,22 @@ TEST(StudyValidation, ShippedStudiesAreValid) {
   EXPECT_GE(checked, 8);  // studies/ and studies/zhang-makse-2005/
 }
 
-// Every history of a bisection stage, by its job spec with protocol.relax.method removed.
-std::multiset<std::string> specs_without_method(const Study& s, const std::string& stage_name) {
+// Every history of a bisection stage, by its job spec with the given fields removed.
+std::multiset<std::string> specs_without(const Study& s, const std::string& stage_name,
+                                         std::initializer_list<const char*> fields) {
   std::multiset<std::string> out;
   for (const Stage& st : s.stages)
     if (st.name == stage_name)
       for (const json& combo : st.combinations) {
         json spec = make_history(s, combo).spec;
-        erase_dotted(spec, "protocol.relax.method");
+        for (const char* field : fields) erase_dotted(spec, field);
         out.insert(spec.dump());
       }
   return out;
+}
+
+std::multiset<std::string> specs_without_method(const Study& s, const std::string& stage_name) {
+  return specs_without(s, stage_name, {"protocol.relax.method"});
 }
 
 // table1-damped-md.json and emulsion-methods.json pin the emulsion seeds to those table1.json
@@ -117,13 +122,7 @@ TEST(StudyValidation, SwitchedEmulsionStudyRelaxesTheDampedMdPackings) {
   const Study md = load_study(dir / "table1-damped-md.json");
   const Study switched = load_study(dir / "emulsion-md-dt-after.json");
   auto compressions = [](const Study& s) {
-    std::multiset<std::string> out;
-    for (const json& combo : stage_named(s, "phi_c_emulsion").combinations) {
-      json spec = make_history(s, combo).spec;
-      spec["protocol"].erase("relax");
-      out.insert(spec.dump());
-    }
-    return out;
+    return specs_without(s, "phi_c_emulsion", {"protocol.relax"});
   };
   ASSERT_EQ(compressions(switched).size(), 2u);
   EXPECT_EQ(compressions(switched), compressions(md));
@@ -190,17 +189,12 @@ TEST(StudyValidation, SmallGranularStudiesAreTwinsOfThePapers) {
   for (const auto& [small_file, big_file] :
        {std::pair{"granular-mu0.3-small.json", "granular-mu0.3.json"},
         std::pair{"granular-mu-inf-small.json", "granular-mu-inf.json"}}) {
-    std::multiset<std::string> specs[2];
-    const Study studies[2] = {load_study(dir / small_file), load_study(dir / big_file)};
-    for (int k = 0; k < 2; ++k)
-      for (const json& combo : stage_named(studies[k], "phi_c").combinations) {
-        json spec = make_history(studies[k], combo).spec;
-        for (const char* field : {"scene.n", "scene.seed", "protocol.relax.max_steps"})
-          erase_dotted(spec, field);
-        specs[k].insert(spec.dump());
-      }
-    EXPECT_FALSE(specs[0].empty()) << small_file;
-    EXPECT_EQ(specs[0], specs[1]) << small_file << " against " << big_file;
+    auto twin = [](const Study& s) {
+      return specs_without(s, "phi_c", {"scene.n", "scene.seed", "protocol.relax.max_steps"});
+    };
+    const auto small = twin(load_study(dir / small_file));
+    EXPECT_FALSE(small.empty()) << small_file;
+    EXPECT_EQ(small, twin(load_study(dir / big_file))) << small_file << " against " << big_file;
   }
 }
 
