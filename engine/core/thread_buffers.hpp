@@ -12,10 +12,10 @@
 // crosses between the cores every step (2.4 pairs per particle cross at 1e4).
 //
 // Ghosts, as MPI ranks keep them: the later threads' particles that thread t's rows reach are
-// read from copies (position, radius, velocity, spin) that their owners write once a step, in
-// slot order, before the pair loop. Read in place, those particles' lines moved between the
-// cores twice a step, to the reader in its pair loop and back to the owner in its drift and
-// kicks, each move a round trip between the cores; the copies move once, packed and in the
+// read from copies (position, velocity, spin) that their owners write once a step, in slot
+// order, before the pair loop (radii once per split). Read in place, those particles' lines moved
+// between the cores twice a step, to the reader in its pair loop and back to the owner in its drift
+// and kicks, each move a round trip between the cores; the copies move once, packed and in the
 // order the reader walks them (docs/performance.md, Two threads).
 #include <cstddef>
 #include <cstdint>
