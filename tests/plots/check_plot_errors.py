@@ -16,7 +16,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--source", required=True)
     args = ap.parse_args()
-    work = tempfile.mkdtemp(prefix="jamlab-plot-errors-")
+    # Removed afterwards: every ctest run used to leave one behind in /tmp.
+    with tempfile.TemporaryDirectory(prefix="jamlab-plot-errors-") as work:
+        return check(args.source, work)
+
+
+def check(source, work):
     text = os.path.join(work, "notes.db")
     with open(text, "w") as f:
         f.write("not a database\n")
@@ -24,7 +29,7 @@ def main():
     sqlite3.connect(other).execute("CREATE TABLE t (x)")
     problems = []
     for path in (os.path.join(work, "missing.db"), text, other):
-        proc = subprocess.run([os.path.join(args.source, "tools", "plot"), "--db", path, "--out",
+        proc = subprocess.run([os.path.join(source, "tools", "plot"), "--db", path, "--out",
                                os.path.join(work, "out")], capture_output=True, text=True)
         said = (proc.stdout + proc.stderr).strip()
         print(f"{os.path.basename(path)}: exit {proc.returncode}: {said}")
