@@ -72,8 +72,8 @@ class ContactBatch {
         const Vec3* vj = &vel[j];
         const Vec3* wj = &omega[j];
         if constexpr (kGhosts) {
-          const bool ghost = j & kGhost;
-          const std::uintptr_t offset = (j & ~kGhost) * sizeof(Vec3);
+          const bool ghost = is_ghost(j);
+          const std::uintptr_t offset = unmarked(j) * sizeof(Vec3);
           vj = reinterpret_cast<const Vec3*>((ghost ? ghost_vel_at : vel_at) + offset);
           wj = reinterpret_cast<const Vec3*>((ghost ? ghost_omega_at : omega_at) + offset);
         }
@@ -122,8 +122,8 @@ class ContactBatch {
       const Vec3 f{fx_[m], fy_[m], fz_[m]};
       const std::uint32_t j = pj_[m];
       force[pi_[m]] += f;
-      const bool own = kGhosts ? !(j & kGhost) : j < sink.own_end;
-      const std::uint32_t at = kGhosts ? j & ~kGhost : j;
+      const bool own = kGhosts ? !is_ghost(j) : j < sink.own_end;
+      const std::uint32_t at = kGhosts ? unmarked(j) : j;
       Vec3* fj = own ? &force[at] : &sink.force[kGhosts ? at : sink.slot[j - sink.own_end]];
       *fj -= f;
       if constexpr (Law::kTangential) {

@@ -86,8 +86,8 @@ ForceTally accumulate_rows(const Particles& p, const PeriodicBox& box, const Nei
       Vec3 xj;
       double rj;
       if constexpr (kGhosts) {
-        const bool ghost = j & kGhost;
-        const std::uint32_t at = j & ~kGhost;
+        const bool ghost = is_ghost(j);
+        const std::uint32_t at = unmarked(j);
         xj = (ghost ? sink.ghost_pos : pos)[at];
         rj = (ghost ? sink.ghost_radius : radius)[at];
       } else {

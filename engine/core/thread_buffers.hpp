@@ -44,6 +44,13 @@ struct SpillSink {
 
 // Marks a remapped neighbour as a ghost slot; particle counts stay below 2^31.
 inline constexpr std::uint32_t kGhost = 0x80000000u;
+inline constexpr bool is_ghost(std::uint32_t j) {
+  return j & kGhost;
+}
+// A remapped neighbour's index: its ghost slot if is_ghost(j), else its particle.
+inline constexpr std::uint32_t unmarked(std::uint32_t j) {
+  return j & ~kGhost;
+}
 // Ghosts are kept below this many particles. Above it the arrays no longer fit the cores'
 // caches, the pair loop prefetches its partners anyway (pair_kernel.hpp), and ghosts cost two
 // threads 2 to 3 % at 1e5 (docs/performance.md).
