@@ -34,14 +34,18 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED)
 
-# Version stamp: the git commit goes into every result file.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE JAMLAB_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT JAMLAB_GIT_COMMIT)
-  set(JAMLAB_GIT_COMMIT "unknown")
-endif()
-configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/jamlab/version.hpp @ONLY)
+# Version stamp: the git commit goes into every result file. It is taken at build time, by
+# cmake/JamlabVersion.cmake, so a commit made after configuring is what the binaries report.
+set(JAMLAB_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/jamlab/version.hpp)
+set(JAMLAB_VERSION_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${JAMLAB_VERSION_HEADER}
+  -DPROJECT_VERSION=${PROJECT_VERSION} -DCMAKE_CXX_COMPILER_ID=${CMAKE_CXX_COMPILER_ID}
+  -DCMAKE_CXX_COMPILER_VERSION=${CMAKE_CXX_COMPILER_VERSION} -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE})
+execute_process(COMMAND ${CMAKE_COMMAND} ${JAMLAB_VERSION_ARGS}
+  -P ${CMAKE_SOURCE_DIR}/cmake/JamlabVersion.cmake)
+add_custom_target(jamlab_version
+  COMMAND ${CMAKE_COMMAND} ${JAMLAB_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/JamlabVersion.cmake
+  BYPRODUCTS ${JAMLAB_VERSION_HEADER}
+  COMMENT "Stamping the git commit")
 
 include(cmake/JamlabTesting.cmake)
 include(cmake/JamlabLayers.cmake)
@@ -50,6 +54,10 @@ add_subdirectory(contract)
 add_subdirectory(engine)
 add_subdirectory(bench)
 add_subdirectory(orchestrator)
+# The targets whose sources include version.hpp.
+foreach(t jamlab_worker_lib jamlab-worker jamlab_orch_sched jamlab)
+  add_dependencies(${t} jamlab_version)
+endforeach()
 if(JAMLAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -18,3 +18,9 @@ add_test(NAME layers_views_refuse_upward_includes
   COMMAND ${CMAKE_SOURCE_DIR}/tests/layers/check_views.sh ${CMAKE_CXX_COMPILER}
           ${CMAKE_BINARY_DIR}/layers)
 set_tests_properties(layers_views_refuse_upward_includes PROPERTIES LABELS unit TIMEOUT 120)
+# The binaries name the commit they were built from (cmake/JamlabVersion.cmake).
+add_test(NAME build_version_stamp_is_the_tree_commit
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/version/check_version_stamp.sh ${CMAKE_BINARY_DIR}/bin
+          ${CMAKE_SOURCE_DIR})
+set_tests_properties(build_version_stamp_is_the_tree_commit PROPERTIES LABELS unit TIMEOUT 60
+  SKIP_RETURN_CODE 77)
