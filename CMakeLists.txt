@@ -36,16 +36,20 @@ find_package(OpenMP REQUIRED)
 
 # Version stamp: the git commit goes into every result file. It is taken at build time, by
 # cmake/JamlabVersion.cmake, so a commit made after configuring is what the binaries report.
+# A target whose sources include jamlab/version.hpp links jamlab_version: that gives it the
+# header's folder and makes it wait for the stamp, so no target can read a stale one.
 set(JAMLAB_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/jamlab/version.hpp)
-set(JAMLAB_VERSION_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${JAMLAB_VERSION_HEADER}
-  -DPROJECT_VERSION=${PROJECT_VERSION} -DCMAKE_CXX_COMPILER_ID=${CMAKE_CXX_COMPILER_ID}
-  -DCMAKE_CXX_COMPILER_VERSION=${CMAKE_CXX_COMPILER_VERSION} -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE})
-execute_process(COMMAND ${CMAKE_COMMAND} ${JAMLAB_VERSION_ARGS}
+set(JAMLAB_STAMP_COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+  -DOUTPUT=${JAMLAB_VERSION_HEADER} -DPROJECT_VERSION=${PROJECT_VERSION}
+  -DCMAKE_CXX_COMPILER_ID=${CMAKE_CXX_COMPILER_ID}
+  -DCMAKE_CXX_COMPILER_VERSION=${CMAKE_CXX_COMPILER_VERSION} -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
   -P ${CMAKE_SOURCE_DIR}/cmake/JamlabVersion.cmake)
-add_custom_target(jamlab_version
-  COMMAND ${CMAKE_COMMAND} ${JAMLAB_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/JamlabVersion.cmake
-  BYPRODUCTS ${JAMLAB_VERSION_HEADER}
-  COMMENT "Stamping the git commit")
+execute_process(COMMAND ${JAMLAB_STAMP_COMMAND})  # so the header exists from configure on
+add_custom_target(jamlab_version_stamp COMMAND ${JAMLAB_STAMP_COMMAND}
+  BYPRODUCTS ${JAMLAB_VERSION_HEADER} COMMENT "Stamping the git commit")
+add_library(jamlab_version INTERFACE)
+target_include_directories(jamlab_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(jamlab_version jamlab_version_stamp)
 
 include(cmake/JamlabTesting.cmake)
 include(cmake/JamlabLayers.cmake)
@@ -54,10 +58,6 @@ add_subdirectory(contract)
 add_subdirectory(engine)
 add_subdirectory(bench)
 add_subdirectory(orchestrator)
-# The targets whose sources include version.hpp.
-foreach(t jamlab_worker_lib jamlab-worker jamlab_orch_sched jamlab)
-  add_dependencies(${t} jamlab_version)
-endforeach()
 if(JAMLAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -55,7 +55,7 @@ string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 jamlab_orch_layer(sched FOLDERS util logic db store study exec control sched
   SOURCES sched/progress.cpp sched/build_info.cpp sched/scheduler.cpp
   LINK jamlab_orch_control)
-target_include_directories(jamlab_orch_sched PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(jamlab_orch_sched PRIVATE jamlab_version)
 target_compile_definitions(jamlab_orch_sched PRIVATE
   JAMLAB_ORCH_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
 # The top layer keeps the name the tests and tools link: jamlab_orch is all of the orchestrator.
@@ -69,5 +69,4 @@ target_compile_options(jamlab_orch PRIVATE -Wno-missing-field-initializers)
 target_compile_definitions(jamlab_orch PRIVATE JAMLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 add_executable(jamlab cli/main.cpp)
-target_link_libraries(jamlab PRIVATE jamlab_orch)
-target_include_directories(jamlab PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(jamlab PRIVATE jamlab_orch jamlab_version)

@@ -17,6 +17,5 @@ add_library(jamlab_core STATIC
   thread_buffers.cpp
   trajectory_dump.cpp)
 jamlab_layer(jamlab_core ROOT ${PROJECT_SOURCE_DIR}/engine FOLDERS measure core)
-target_include_directories(jamlab_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(jamlab_core PUBLIC jamlab_contract jamlab_measure nlohmann_json::nlohmann_json
   spdlog::spdlog OpenMP::OpenMP_CXX)
